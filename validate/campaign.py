@@ -49,6 +49,7 @@ import os
 import platform
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 import threading
@@ -253,10 +254,85 @@ def days_csv(days) -> str:
     return ",".join(f"{d:g}" for d in days)
 
 
+# --ranks R > 1: SPH runs are started as `<launcher> -n R sphsw run ...`.
+MPI_LAUNCHERS = ("mpirun", "mpiexec")
+
+
+@dataclass(frozen=True)
+class MpiLauncher:
+    path: str
+    open_mpi: bool      # Open MPI: needs --oversubscribe for more ranks than slots
+
+    def prefix(self, ranks: int, cores: int) -> list[str]:
+        """The launcher words before the solver's command ([] for one rank)."""
+        if ranks <= 1:
+            return []
+        cmd = [self.path, "-n", str(ranks)]
+        # Open MPI refuses more ranks than slots (by default its count of
+        # cores: os.cpu_count() counts hardware threads, so an SMT machine may
+        # still refuse R between the two); MPICH's mpiexec oversubscribes
+        # without being asked and has no such option.
+        if self.open_mpi and ranks > cores:
+            cmd.append("--oversubscribe")
+        return cmd
+
+
+def is_open_mpi(version_text: str) -> bool:
+    return "Open MPI" in version_text or "OpenRTE" in version_text
+
+
+def find_mpi_launcher(which=None, version=None) -> MpiLauncher:
+    """The first of mpirun, mpiexec on PATH; a ValidationError if neither."""
+    which = which or shutil.which
+    for name in MPI_LAUNCHERS:
+        path = which(name)
+        if path:
+            text = version(path) if version else launcher_version(path)
+            return MpiLauncher(path, is_open_mpi(text))
+    raise ValidationError(f"--ranks > 1 runs SPH runs under MPI, but neither "
+                          f"{' nor '.join(MPI_LAUNCHERS)} is on PATH (install an MPI, e.g. "
+                          f"Debian's openmpi-bin: bash tests/install_dependencies.sh)")
+
+
+def launcher_version(path: str) -> str:
+    try:
+        p = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60)
+        return p.stdout + p.stderr
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def parallel_runs(jobs: int, cores: int, ranks: int) -> int:
+    """Runs at a time: --jobs (default the cores), at most cores // ranks, at least 1."""
+    return max(1, min(jobs or cores, max(1, cores // ranks)))
+
+
+def failure_lines(log_text: str) -> str:
+    """What to quote of a failed run's log: its last 3 lines, or, when the
+    program wrote 'error:' lines (under mpirun they come before the
+    launcher's own report), the first of those."""
+    lines = [x.strip() for x in log_text.strip().splitlines() if x.strip()]
+    errors = [x for x in lines if "error:" in x.lower()]
+    return errors[0] if errors else " | ".join(lines[-3:])
+
+
+def run_env(base: dict | None = None, euid: int | None = None) -> dict:
+    """The environment of a run: Open MPI's mpirun refuses to run as root
+    unless told that it is meant."""
+    env = dict(os.environ if base is None else base)
+    if (os.geteuid() if euid is None else euid) == 0:
+        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    return env
+
+
 class Runner:
-    def __init__(self, sphsw: Path, spectral: Path | None, ranks: int, force: bool, log):
+    def __init__(self, sphsw: Path, spectral: Path | None, ranks: int, force: bool, log,
+                 launcher: MpiLauncher | None = None, cores: int | None = None):
         self.sphsw, self.spectral, self.ranks, self.force, self.log = (
             sphsw, spectral, ranks, force, log)
+        if ranks > 1 and launcher is None:
+            launcher = find_mpi_launcher()
+        self.launcher, self.cores = launcher, cores or os.cpu_count() or 1
         self.lock = threading.Lock()
         self.ref_locks: dict[str, threading.Lock] = {}
         self.made: set[str] = set()   # references made by this campaign (--force: once)
@@ -269,7 +345,7 @@ class Runner:
             for k, v in sorted(r.solver_options.items()):
                 cmd += [f"--{k.replace('_', '-')}", f"{v:g}"]
             if self.ranks > 1:
-                cmd = ["mpirun", "-n", str(self.ranks), *cmd]
+                cmd = [*self.launcher.prefix(self.ranks, self.cores), *cmd]
             return cmd
         return [str(self.spectral), "run", "-q", "--threads", "1", "--case", r.case,
                 *variant_args(r.variant, "spectral"), "--truncation", str(r.n),
@@ -295,7 +371,7 @@ class Runner:
             r.run_file.unlink()
         self.log(f"  run   {r.label}")
         t0, start = time.monotonic(), utc_now()
-        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+        env = run_env()
         try:
             with open(r.folder / "run.log", "w") as logf:
                 p = subprocess.run(cmd, stdout=logf, stderr=subprocess.STDOUT, env=env)
@@ -325,8 +401,8 @@ class Runner:
             rec["exit_status"] = -1
             rec["error"] = "exit status 0 but no run file"
         if rec["exit_status"] != 0:
-            tail = (r.folder / "run.log").read_text(errors="replace").strip().splitlines()[-3:]
-            rec["error"] = rec.get("error") or f"exit status {status}: {' | '.join(tail)}"
+            text = (r.folder / "run.log").read_text(errors="replace")
+            rec["error"] = rec.get("error") or f"exit status {status}: {failure_lines(text)}"
         write_json_atomic(record_path, rec)
         return rec
 
@@ -626,13 +702,17 @@ def main(a) -> int:
         raise ValidationError("the tier selects no runs")
     cores = os.cpu_count() or 1
     ranks = max(1, a.ranks)
-    jobs = max(1, min(a.jobs or cores, max(1, cores // ranks)))
+    jobs = parallel_runs(a.jobs, cores, ranks)
+    launcher = find_mpi_launcher() if ranks > 1 else None
     log = (lambda s: print(s, flush=True)) if not a.quiet else (lambda s: None)
     log(f"campaign {campaign_id}: tier {a.tier}, {len(runs)} runs, {jobs} in parallel, "
         f"{ranks} rank(s) each; runs in {runs_root}")
+    if launcher:
+        log(f"  SPH runs under {shlex.join(launcher.prefix(ranks, cores))}"
+            + (f" ({ranks} ranks > {cores} cores)" if ranks > cores else ""))
     for n in notes:
         log(f"  note: {n}")
-    runner = Runner(sphsw, spectral if spectral_ok else None, ranks, a.force, log)
+    runner = Runner(sphsw, spectral if spectral_ok else None, ranks, a.force, log, launcher, cores)
     ref_dir = Path(a.reference_dir) if a.reference_dir else ROOT / "reference"
 
     # Runs (subprocesses) in worker threads; reading netCDF (HDF5, not
@@ -730,7 +810,10 @@ def add_parser(sub) -> None:
     p.add_argument("--tier", required=True, help="smoke | standard | full (validate/tiers.toml)")
     p.add_argument("--force", action="store_true", help="rerun runs already done")
     p.add_argument("--jobs", type=int, default=0, help="runs in parallel (default: the cores)")
-    p.add_argument("--ranks", type=int, default=1, help="MPI ranks per SPH run (default 1)")
+    p.add_argument("--ranks", type=int, default=1,
+                   help="MPI ranks per SPH run (default 1): R > 1 starts each SPH run as "
+                        "mpirun -n R (or mpiexec; --oversubscribe with Open MPI when R "
+                        "exceeds the cores) and runs cores // R of them in parallel")
     p.add_argument("--out", default=str(ROOT / "runs"), help="runs directory (default runs/)")
     p.add_argument("--report-dir", default=str(ROOT / "reports"),
                    help="reports directory (default reports/): writes <campaign-id>/ in it")
