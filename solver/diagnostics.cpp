@@ -1,5 +1,7 @@
 #include "diagnostics.hpp"
 
+#include "reproducible_sum.hpp"
+
 #include <algorithm>
 #include <limits>
 
@@ -7,26 +9,36 @@ namespace sphsw {
 
 DiagnosticRecord measure_invariants(const Particles& p, const std::vector<double>& zeta,
                                     const std::vector<double>& hs, const std::vector<double>& f,
-                                    double gravity) {
+                                    double gravity, MPI_Comm comm) {
   DiagnosticRecord d;
-  d.h_min = std::numeric_limits<double>::infinity();
-  d.h_max = -d.h_min;
-  // Summed in storage order; issue 6 replaces this with an order-independent
-  // reduction for reproducibility across rank counts.
+  double bounds[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  enum { mass, energy, enstrophy, lx, ly, lz, quantities };
+  std::vector<std::vector<double>> terms(quantities, std::vector<double>(p.owned));
   for (std::size_t i = 0; i < p.owned; ++i) {
     const Vec3 X = p.position(i), U = p.velocity(i);
     const double m = p.m[i], h = p.h[i];
     const double bottom = hs.empty() ? 0.0 : hs[i];
-    d.mass += m;
-    d.energy += m * (0.5 * U.squaredNorm() + gravity * (0.5 * h + bottom));
+    terms[mass][i] = m;
+    terms[energy][i] = m * (0.5 * U.squaredNorm() + gravity * (0.5 * h + bottom));
     const double q = zeta[i] + f[i];
     // A particle without mass (a tracer particle with h = 0 in an
     // advection-only run) holds no fluid and contributes nothing.
-    if (m != 0.0) d.enstrophy += m * q * q / (2 * h * h);
-    d.angular_momentum += m * X.cross(U);
-    d.h_min = std::min(d.h_min, h);
-    d.h_max = std::max(d.h_max, h);
+    terms[enstrophy][i] = m != 0.0 ? m * q * q / (2 * h * h) : 0.0;
+    const Vec3 L = m * X.cross(U);
+    terms[lx][i] = L.x();
+    terms[ly][i] = L.y();
+    terms[lz][i] = L.z();
+    bounds[0] = std::min(bounds[0], h);
+    bounds[1] = std::min(bounds[1], -h);
   }
+  const std::vector<double> sums = reproducible_sums(terms, comm);
+  MPI_Allreduce(MPI_IN_PLACE, bounds, 2, MPI_DOUBLE, MPI_MIN, comm); // min and max: exact in any order
+  d.mass = sums[mass];
+  d.energy = sums[energy];
+  d.enstrophy = sums[enstrophy];
+  d.angular_momentum = Vec3(sums[lx], sums[ly], sums[lz]);
+  d.h_min = bounds[0];
+  d.h_max = -bounds[1];
   return d;
 }
 

@@ -4,6 +4,8 @@
 
 #include "particles.hpp"
 
+#include <mpi.h>
+
 #include <vector>
 
 namespace sphsw {
@@ -19,10 +21,12 @@ struct DiagnosticRecord {
   double wall_seconds = 0;
 };
 
-// Invariants of the owned particles. zeta: SPH vorticity; hs: topography at
-// the particles (empty when the case has none); f: Coriolis parameter.
+// Invariants of the owned particles of every rank of comm (collective).
+// zeta: SPH vorticity; hs: topography at the particles (empty when the case
+// has none); f: Coriolis parameter. The sums are reproducible_sums(): the
+// same bits at any rank count.
 DiagnosticRecord measure_invariants(const Particles& p, const std::vector<double>& zeta,
                                     const std::vector<double>& hs, const std::vector<double>& f,
-                                    double gravity);
+                                    double gravity, MPI_Comm comm);
 
 } // namespace sphsw

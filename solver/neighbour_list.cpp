@@ -43,7 +43,9 @@ bool NeighbourList::needs_rebuild(const Particles& p) const {
   // 1e-4 at these displacements; compare squared chords against the allowance
   // with that ratio folded in.
   const double limit = allowed_ * allowed_ * (1 - 1e-3);
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // Owned particles only: each rank answers for its own (ghosts are another
+  // rank's owned particles), and the ranks decide together.
+  for (std::size_t i = 0; i < p.owned; ++i) {
     const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
     if (dx * dx + dy * dy + dz * dz > limit) return true;
   }

@@ -28,7 +28,9 @@ RunSummary drive(Simulation& sim, RunRecorder& recorder, const RunSchedule& sche
       const double steps_left = std::ceil(remaining / dt_cfl * (1 - 1e-12));
       const bool last = steps_left <= 1;
       const double dt = last ? remaining : remaining / steps_left;
-      const bool diag = (local_steps + 1) % schedule.diagnostics_every == 0 || last;
+      // By the run's global step count, so a restarted run records the same
+      // diagnostic steps as the unsplit one.
+      const bool diag = (sim.steps() + 1) % schedule.diagnostics_every == 0 || last;
       sim.step(dt, diag);
       if (last) sim.set_time(t_out); // land exactly on the output time
       ++local_steps;

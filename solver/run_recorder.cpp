@@ -1,6 +1,7 @@
 #include "run_recorder.hpp"
 
 #include "grid_interpolation.hpp"
+#include "restart_file.hpp"
 
 #include <netcdf.h>
 
@@ -22,33 +23,39 @@ RunRecorder::RunRecorder(const Simulation& sim)
 }
 
 void RunRecorder::record_output(const Simulation& sim) {
-  const Particles& p = sim.particles();
-  const GridFields f = interpolate_to_grid(p, sim.vorticity(), sim.kernel(), earth::radius, grid_,
-                                           sim.volumes().empty() ? nullptr : &sim.volumes());
-  if (sim.vorticity().empty()) sim_has_no_vorticity_ = true;
+  // Every particle, gathered on the root rank in global-id order, so the
+  // fields and the snapshot do not depend on the decomposition.
+  ParticleSnapshot all = sim.snapshot(0);
+  root_ = sim.rank() == 0;
+  if (!root_) return;
+  Particles p;
+  p.resize(all.size());
+  p.owned = all.size();
+  p.id = all.id;
+  p.x = all.x; p.y = all.y; p.z = all.z;
+  p.u = all.u; p.v = all.v; p.w = all.w;
+  p.m = all.m; p.h = all.h;
+  const GridFields f = interpolate_to_grid(p, all.zeta, sim.kernel(), earth::radius, grid_,
+                                           all.volume.empty() ? nullptr : &all.volume);
+  if (all.zeta.empty()) sim_has_no_vorticity_ = true;
   times_.push_back(sim.time());
   h_.insert(h_.end(), f.h.begin(), f.h.end());
   u_.insert(u_.end(), f.u.begin(), f.u.end());
   v_.insert(v_.end(), f.v.begin(), f.v.end());
   zeta_.insert(zeta_.end(), f.zeta.begin(), f.zeta.end());
-  // Particles in global-id order, so a snapshot does not depend on the
-  // storage order (or, later, the decomposition).
-  std::vector<std::size_t> order(p.owned);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
   Snapshot s;
-  for (std::size_t k : order) {
-    s.id.push_back(p.id[k]);
-    s.x.push_back(p.x[k]); s.y.push_back(p.y[k]); s.z.push_back(p.z[k]);
-    s.u.push_back(p.u[k]); s.v.push_back(p.v[k]); s.w.push_back(p.w[k]);
-    s.h.push_back(p.h[k]); s.m.push_back(p.m[k]);
-  }
+  s.id = all.id;
+  s.x = all.x; s.y = all.y; s.z = all.z;
+  s.u = all.u; s.v = all.v; s.w = all.w;
+  s.h = all.h; s.m = all.m;
   snapshots_.push_back(std::move(s));
+  last_ = std::move(all);
 }
 
 void RunRecorder::record_diagnostics(const DiagnosticRecord& d) { diagnostics_.push_back(d); }
 
 void RunRecorder::write(const std::string& path, format::Attributes attributes, long steps) const {
+  if (!root_) return; // the root rank holds the gathered outputs
   format::FieldFile file;
   file.grid = grid_;
   file.time_seconds = times_;
@@ -116,6 +123,7 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
       for (const auto& rec : diagnostics_) series.push_back(diags[k].get(rec));
       if (!series.empty()) nc_check(nc_put_var_double(gd, dids[k], series.data()), "writing diagnostics");
     }
+    if (!snapshots_.empty()) write_restart_group(ncid, last_);
   };
   format::write_field_file(path, file);
 }

@@ -16,12 +16,13 @@ class RunRecorder {
 public:
   explicit RunRecorder(const Simulation& sim);
 
-  void record_output(const Simulation& sim);            // at an output time
+  void record_output(const Simulation& sim);            // at an output time (collective)
   void record_diagnostics(const DiagnosticRecord& d);   // at a diagnostic step
 
   const std::vector<DiagnosticRecord>& diagnostics() const { return diagnostics_; }
 
-  // Writes atomically; attributes are the caller's (case, method, provenance).
+  // Writes atomically (on the root rank; the others hold nothing to write);
+  // attributes are the caller's (case, method, provenance).
   void write(const std::string& path, format::Attributes attributes, long steps) const;
 
 private:
@@ -36,6 +37,8 @@ private:
     std::vector<double> x, y, z, u, v, w, h, m;
   };
   std::vector<Snapshot> snapshots_;
+  ParticleSnapshot last_; // the last output time, whole, for the restart group
+  bool root_ = true;
   std::vector<DiagnosticRecord> diagnostics_;
 };
 

@@ -13,7 +13,8 @@ namespace sphsw {
 
 Simulation::Simulation(const Case& c, SimulationSettings s)
     : case_(c), settings_(s), terms_(c.terms()), omega_(c.rotation_vector()),
-      radius_(earth::radius), gravity_(earth::gravity) {
+      radius_(earth::radius), gravity_(earth::gravity),
+      exchange_(std::make_unique<ParticleExchange>(s.communicator)) {
   if (s.particles < 642)
     throw std::invalid_argument("at least 642 particles are needed, got " + std::to_string(s.particles));
   if (!(s.cfl > 0 && s.cfl <= 2)) throw std::invalid_argument("--cfl must lie in (0, 2]");
@@ -32,6 +33,9 @@ InitialisationReport Simulation::initialise() {
   const auto points = quasi_uniform_points(settings_.particles, settings_.point_set);
   report.point_quality = point_set_quality(points);
   const std::size_t n = points.size();
+  global_particles_ = n;
+  // The whole set on every rank (replicated): the ids, the mass fit and so
+  // the initial state do not depend on the rank count.
   p_.resize(n);
   p_.owned = n;
   for (std::size_t i = 0; i < n; ++i) {
@@ -50,9 +54,9 @@ InitialisationReport Simulation::initialise() {
     p_.permute(order);
   }
   list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
+  report.smoothing_length = H_;
+  report.support = kernel_->support();
   if (!terms_.momentum) {
-    report.smoothing_length = H_;
-    report.support = kernel_->support();
     // Advection only: the tracer is carried, not summed; no masses to fit.
     volume_.assign(n, 4 * std::numbers::pi * radius_ * radius_ / static_cast<double>(n));
     for (std::size_t i = 0; i < n; ++i) {
@@ -66,17 +70,162 @@ InitialisationReport Simulation::initialise() {
     std::size_t inside = 0;
     for (double q : geometry_.w) inside += q > 0;
     report.mean_neighbours = static_cast<double>(inside) / static_cast<double>(n);
+    distribute({{&volume_, 1}});
     return report;
   }
   std::vector<double> target(n);
   for (std::size_t i = 0; i < n; ++i) target[i] = case_.depth(p_.position(i));
   report.mass_fit = fit_masses(p_, list_, *kernel_, radius_, target);
+  distribute({});
+  evaluate_forces(true);
+  lagged_ready_ = true;
+  exchange_->update_ghosts(lagged_fields());
+  evaluate_forces(true); // again, now with the switch's input of this state
+  unsigned long long pairs = geometry_.pairs();
+  MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
+  report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
+  return report;
+}
+
+InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
+  const std::size_t n = state.size();
+  if (n != settings_.particles)
+    throw std::invalid_argument("restart: the snapshot has " + std::to_string(n) + " particles, the settings " +
+                                std::to_string(settings_.particles));
+  InitialisationReport report;
   report.smoothing_length = H_;
   report.support = kernel_->support();
-  evaluate_forces(true);
-  evaluate_forces(true); // again, now with the switch's input of this state
-  report.mean_neighbours = static_cast<double>(geometry_.pairs()) / static_cast<double>(n);
+  global_particles_ = n;
+  time_ = state.time;
+  steps_ = state.steps;
+  last_cfl_ = state.last_cfl;
+  p_.resize(n);
+  p_.owned = n;
+  p_.id = state.id;
+  p_.x = state.x; p_.y = state.y; p_.z = state.z;
+  p_.u = state.u; p_.v = state.v; p_.w = state.w;
+  p_.m = state.m; p_.h = state.h;
+  std::vector<Vec3> points(n);
+  for (std::size_t i = 0; i < n; ++i) points[i] = p_.position(i) / radius_;
+  report.point_quality = point_set_quality(points);
+  if (!terms_.momentum) {
+    if (state.volume.size() != n) throw std::invalid_argument("restart: the snapshot has no particle volumes");
+    volume_ = state.volume;
+    distribute({{&volume_, 1}});
+    return report;
+  }
+  auto need = [&](const std::vector<double>& a, std::size_t width, const char* what) {
+    if (a.size() != width * n) throw std::invalid_argument(std::string("restart: the snapshot lacks ") + what);
+  };
+  need(state.ax, 1, "the accelerations");
+  need(state.ay, 1, "the accelerations");
+  need(state.az, 1, "the accelerations");
+  need(state.zeta, 1, "the vorticity");
+  ax_ = state.ax;
+  ay_ = state.ay;
+  az_ = state.az;
+  forces_.zeta = state.zeta;
+  const bool viscous = settings_.scheme.viscosity_alpha > 0 || settings_.scheme.viscosity_beta > 0;
+  std::vector<ParticleField> fields = {{&ax_, 1}, {&ay_, 1}, {&az_, 1}, {&forces_.zeta, 1}};
+  if (viscous && settings_.scheme.viscosity_switch == ViscositySwitch::balsara) {
+    need(state.balsara, 1, "the Balsara factors of the viscosity switch");
+    switch_ = state.balsara;
+    fields.push_back({&switch_, 1});
+  }
+  if (viscous && settings_.scheme.viscosity_switch == ViscositySwitch::reconstruction) {
+    need(state.velocity_gradient, 9, "the velocity gradients of the viscosity switch");
+    velocity_gradient_ = state.velocity_gradient;
+    fields.push_back({&velocity_gradient_, 9});
+  }
+  lagged_ready_ = true;
+  distribute(fields);
+  std::vector<double> depth; // the pair count only: h is the snapshot's
+  summation_depth(p_, list_, *kernel_, radius_, geometry_, depth);
+  unsigned long long pairs = geometry_.pairs();
+  MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
+  report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
   return report;
+}
+
+double Simulation::search_angle() const { return kernel_->support() * (1 + settings_.scheme.skin) / radius_; }
+
+std::vector<ParticleField> Simulation::lagged_fields() {
+  std::vector<ParticleField> fields;
+  if (!lagged_ready_) return fields;
+  const bool viscous = settings_.scheme.viscosity_alpha > 0 || settings_.scheme.viscosity_beta > 0;
+  if (viscous && settings_.scheme.viscosity_switch == ViscositySwitch::balsara) fields.push_back({&switch_, 1});
+  if (viscous && settings_.scheme.viscosity_switch == ViscositySwitch::reconstruction)
+    fields.push_back({&velocity_gradient_, 9});
+  return fields;
+}
+
+void Simulation::distribute(const std::vector<ParticleField>& replicated_fields) {
+  decomposition_ = std::make_unique<DomainDecomposition>(search_angle(), exchange_->ranks());
+  std::vector<std::int64_t> count(decomposition_->cells().cell_count(), 0);
+  for (std::size_t i = 0; i < p_.size(); ++i) ++count[decomposition_->cells().cell_of(p_.position(i) / radius_)];
+  decomposition_->balance(count);
+  exchange_->select_owned(p_, replicated_fields, *decomposition_, radius_);
+  // Advection only: no pair forces, so no ghosts and no migration.
+  if (!terms_.momentum) return;
+  // Nothing moves here; migrate() orders the owned particles by the curve.
+  exchange_->migrate(p_, replicated_fields, *decomposition_, radius_);
+  exchange_->build_ghosts(p_, replicated_fields, *decomposition_, search_angle(), radius_);
+  list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
+}
+
+void Simulation::redistribute() {
+  ++rebuilds_;
+  if (settings_.rebalance_every > 0 && rebuilds_ % settings_.rebalance_every == 0 && exchange_->ranks() > 1) {
+    // Global particle counts per cell: integers, so the sum is exact and
+    // every rank computes the same new decomposition.
+    std::vector<long long> count(decomposition_->cells().cell_count(), 0);
+    for (std::size_t i = 0; i < p_.owned; ++i) ++count[decomposition_->cells().cell_of(p_.position(i) / radius_)];
+    MPI_Allreduce(MPI_IN_PLACE, count.data(), static_cast<int>(count.size()), MPI_LONG_LONG, MPI_SUM,
+                  settings_.communicator);
+    decomposition_->balance(std::vector<std::int64_t>(count.begin(), count.end()));
+  }
+  std::vector<ParticleField> carried = lagged_fields();
+  exchange_->migrate(p_, carried, *decomposition_, radius_);
+  exchange_->build_ghosts(p_, carried, *decomposition_, search_angle(), radius_);
+  list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
+}
+
+ParticleSnapshot Simulation::snapshot(int root) const {
+  auto fields = particle_fields(p_);
+  const std::size_t base = fields.size();
+  auto* self = const_cast<Simulation*>(this); // gather() only reads the arrays
+  std::vector<double> zeta = forces_.zeta;
+  if (terms_.momentum) {
+    zeta.resize(p_.size());
+    fields.push_back({&zeta, 1});
+    fields.push_back({&self->ax_, 1});
+    fields.push_back({&self->ay_, 1});
+    fields.push_back({&self->az_, 1});
+  } else {
+    fields.push_back({&self->volume_, 1});
+  }
+  const std::size_t lagged_base = fields.size();
+  for (const auto& f : self->lagged_fields()) fields.push_back(f);
+  std::vector<std::vector<double>> g;
+  ParticleSnapshot s;
+  exchange_->gather(p_, fields, root, s.id, g);
+  s.time = time_;
+  s.steps = steps_;
+  s.last_cfl = last_cfl_;
+  if (exchange_->rank() != root) return s;
+  std::vector<double>* out[] = {&s.x, &s.y, &s.z, &s.u, &s.v, &s.w, &s.m, &s.h};
+  for (std::size_t k = 0; k < base; ++k) *out[k] = std::move(g[k]);
+  if (terms_.momentum) {
+    s.zeta = std::move(g[base]);
+    s.ax = std::move(g[base + 1]);
+    s.ay = std::move(g[base + 2]);
+    s.az = std::move(g[base + 3]);
+  } else {
+    s.volume = std::move(g[base]);
+  }
+  for (std::size_t k = lagged_base; k < fields.size(); ++k)
+    (fields[k].width == 9 ? s.velocity_gradient : s.balsara) = std::move(g[k]);
+  return s;
 }
 
 double Simulation::stable_time_step() const {
@@ -87,6 +236,7 @@ double Simulation::stable_time_step() const {
   for (std::size_t i = 0; i < p_.owned; ++i)
     fastest = std::max(fastest, std::sqrt(wave * std::max(p_.h[i], 0.0)) + p_.velocity(i).norm());
   if (!terms_.momentum) fastest = std::max(fastest, H_ / earth::day);
+  MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
   return settings_.cfl * H_ / fastest;
 }
 
@@ -96,6 +246,7 @@ void Simulation::evaluate_forces(bool want_vorticity) {
     for (std::size_t i = 0; i < p_.size(); ++i) bottom_[i] = case_.topography(p_.position(i));
   }
   summation_depth(p_, list_, *kernel_, radius_, geometry_, p_.h);
+  exchange_->update_ghosts({{&p_.h, 1}});
   ForceSettings fs;
   fs.gradient = settings_.scheme.gradient;
   fs.gravity = gravity_;
@@ -110,9 +261,12 @@ void Simulation::evaluate_forces(bool want_vorticity) {
   fs.contact_radius = settings_.scheme.contact_radius * spacing_;
   fs.contact_strength = settings_.scheme.contact_strength;
   pair_forces(p_, geometry_, fs, radius_, forces_);
-  // Lagged inputs of the viscosity switch for the next evaluation.
+  // Lagged inputs of the viscosity switch for the next evaluation; the
+  // ghosts' entries are refreshed before it.
   switch_ = forces_.balsara;
   velocity_gradient_ = forces_.velocity_gradient;
+  switch_.resize(switch_.empty() ? 0 : p_.size());
+  velocity_gradient_.resize(velocity_gradient_.empty() ? 0 : 9 * p_.size());
   ax_ = forces_.ax;
   ay_ = forces_.ay;
   az_ = forces_.az;
@@ -158,6 +312,7 @@ void Simulation::advect(double dt) {
     p_.set_velocity(i, U);
     fastest = std::max(fastest, U.norm());
   }
+  MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
   last_cfl_ = dt * fastest / H_;
 }
 
@@ -172,7 +327,18 @@ void Simulation::step(double dt, bool want_vorticity) {
   }
   kick(0.5 * dt);
   drift(dt);
-  if (list_.needs_rebuild(p_)) list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
+  // One rank's particles moving too far invalidates every rank's lists (the
+  // ghosts are its particles): rebuild together.
+  int rebuild = list_.needs_rebuild(p_) ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &rebuild, 1, MPI_INT, MPI_LOR, settings_.communicator);
+  if (rebuild) {
+    redistribute();
+  } else {
+    auto fields = particle_fields(p_);
+    fields.resize(6); // positions and velocities; m is constant, h is summed next
+    for (const auto& f : lagged_fields()) fields.push_back(f);
+    exchange_->update_ghosts(fields);
+  }
   evaluate_forces(want_vorticity);
   kick(0.5 * dt);
   time_ += dt;
@@ -180,6 +346,7 @@ void Simulation::step(double dt, bool want_vorticity) {
   double fastest = 0;
   for (std::size_t i = 0; i < p_.owned; ++i)
     fastest = std::max(fastest, std::sqrt(gravity_ * std::max(p_.h[i], 0.0)) + p_.velocity(i).norm());
+  MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
   last_cfl_ = dt * fastest / H_;
 }
 
@@ -192,8 +359,8 @@ DiagnosticRecord Simulation::diagnostics() const {
     if (terms_.topography) hs[i] = case_.topography(X);
   }
   std::vector<double> zeta = forces_.zeta;
-  if (zeta.size() != p_.owned) zeta.assign(p_.owned, 0.0);
-  DiagnosticRecord d = measure_invariants(p_, zeta, hs, f, gravity_);
+  if (zeta.size() < p_.owned) zeta.assign(p_.owned, 0.0);
+  DiagnosticRecord d = measure_invariants(p_, zeta, hs, f, gravity_, settings_.communicator);
   d.time = time_;
   d.cfl_max = last_cfl_;
   return d;

@@ -18,17 +18,29 @@
 // V_i = 4 pi a^2 / N (volumes()) and its mass m_i = V_i h_i, so the tracer
 // integral sum m_i is conserved exactly; the grid interpolation takes V_i
 // from volumes() since m_i / h_i is undefined where h_i = 0.
+//
+// In parallel (docs/parallel.md) each rank owns the particles of its cells
+// of the domain decomposition and holds ghost copies of the others' within
+// the search radius. Every pair sum runs over neighbours in global-id order
+// and every global sum is reproducible_sums(), so the state is bitwise the
+// same at any rank count. The particle set and the mass fit are computed on
+// every rank from the whole set (replicated), then each keeps its own.
 #pragma once
 
 #include "case.hpp"
 #include "diagnostics.hpp"
+#include "domain_decomposition.hpp"
 #include "kernel.hpp"
 #include "mass_fit.hpp"
 #include "neighbour_list.hpp"
 #include "pair_interactions.hpp"
+#include "particle_exchange.hpp"
 #include "particle_set.hpp"
+#include "particle_snapshot.hpp"
 #include "particles.hpp"
 #include "sph_scheme.hpp"
+
+#include <mpi.h>
 
 #include <memory>
 #include <vector>
@@ -40,6 +52,8 @@ struct SimulationSettings {
   PointSetKind point_set = PointSetKind::automatic;
   SchemeOptions scheme;
   double cfl = 0.4; // Courant number on (sqrt(g h) + |u|) and H
+  MPI_Comm communicator = MPI_COMM_WORLD;
+  int rebalance_every = 10; // neighbour-list rebuilds between load re-balancing
 };
 
 struct InitialisationReport {
@@ -55,6 +69,13 @@ public:
 
   // Builds the particle set, fits the masses and evaluates the first forces.
   InitialisationReport initialise();
+  // Continues from a snapshot of every particle (a restart): no mass fit and
+  // no force evaluation, the snapshot holds the lagged state.
+  InitialisationReport initialise(const ParticleSnapshot& state);
+
+  // Every particle's state gathered on rank 'root' in global-id order (empty
+  // elsewhere). Collective.
+  ParticleSnapshot snapshot(int root = 0) const;
 
   // Largest stable step by the CFL rule.
   double stable_time_step() const;
@@ -69,8 +90,15 @@ public:
   long steps() const { return steps_; }
   double last_cfl() const { return last_cfl_; }
 
+  // This rank's particles (owned, then ghosts).
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
+  std::size_t global_particles() const { return global_particles_; }
+  int rank() const { return exchange_->rank(); }
+  int ranks() const { return exchange_->ranks(); }
+  // Communication figures of this rank, and the rebuilds and re-balancings.
+  ExchangeStatistics exchange_statistics() const { return exchange_->statistics(); }
+  long rebuilds() const { return rebuilds_; }
   const std::vector<double>& vorticity() const { return forces_.zeta; }
   // Particle volumes of an advection-only run; empty otherwise (V_i = m_i / h_i).
   const std::vector<double>& volumes() const { return volume_; }
@@ -82,10 +110,16 @@ public:
 
   // Mass, energy, enstrophy, angular momentum, h bounds and CFL of the
   // current state (needs the vorticity: call after a step with
-  // want_vorticity, or after initialise()).
+  // want_vorticity, or after initialise()). Collective.
   DiagnosticRecord diagnostics() const;
 
 private:
+  // Hands the replicated particle set to the ranks and builds the ghosts.
+  void distribute(const std::vector<ParticleField>& replicated_fields);
+  // Migration, re-balancing and new ghosts, at a neighbour-list rebuild.
+  void redistribute();
+  std::vector<ParticleField> lagged_fields();
+  double search_angle() const;
   void evaluate_forces(bool want_vorticity);
   void kick(double dt);
   void drift(double dt);
@@ -97,8 +131,10 @@ private:
   Vec3 omega_;
   double radius_, gravity_;
   double H_ = 0, spacing_ = 0;
-  // Inputs of the viscosity switch, from the previous force evaluation.
+  // Inputs of the viscosity switch, from the previous force evaluation, for
+  // owned and ghost particles (ready once a first evaluation has set them).
   std::vector<double> switch_, velocity_gradient_;
+  bool lagged_ready_ = false;
   std::vector<double> bottom_; // hs at the particles (cases with topography)
   std::unique_ptr<SphericalKernel> kernel_;
   Particles p_;
@@ -110,6 +146,10 @@ private:
   double time_ = 0;
   long steps_ = 0;
   double last_cfl_ = 0;
+  std::size_t global_particles_ = 0;
+  std::unique_ptr<ParticleExchange> exchange_;
+  std::unique_ptr<DomainDecomposition> decomposition_;
+  long rebuilds_ = 0;
 };
 
 } // namespace sphsw

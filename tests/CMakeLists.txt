@@ -1,8 +1,8 @@
 include(GoogleTest)
 file(GLOB solver_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/solver/test_*.cpp)
 if(solver_tests)
-  add_executable(solver_tests ${solver_tests})
-  target_link_libraries(solver_tests PRIVATE sphsw_solver GTest::gtest_main)
+  add_executable(solver_tests ${solver_tests} support/gtest_mpi_main.cpp)
+  target_link_libraries(solver_tests PRIVATE sphsw_solver GTest::gtest)
   gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -14,15 +14,15 @@ add_test(NAME cli_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_erro
 
 # Benchmarks print figures and are not tests.
 add_executable(pair_loop_benchmark benchmarks/pair_loop_benchmark.cpp)
-target_link_libraries(pair_loop_benchmark PRIVATE sphsw_solver)
+target_link_libraries(pair_loop_benchmark PRIVATE sphsw_solver MPI::MPI_C)
 
 # The case catalog: TOML against the registry, residuals of the analytic
 # states, and the stored analytic references (tests/cases).
 file(GLOB case_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_*.cpp)
 if(case_tests)
-  add_executable(case_tests ${case_tests})
+  add_executable(case_tests ${case_tests} support/gtest_mpi_main.cpp)
   target_include_directories(case_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cases)
-  target_link_libraries(case_tests PRIVATE sphsw_solver GTest::gtest_main)
+  target_link_libraries(case_tests PRIVATE sphsw_solver GTest::gtest)
   gtest_discover_tests(case_tests DISCOVERY_TIMEOUT 60)
 endif()
 # The stored analytic references are regenerated and compared to 1e-12.

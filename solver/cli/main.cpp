@@ -9,8 +9,14 @@
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
-  int ranks = 1;
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  // Errors are the same on every rank (every rank parses the same command
+  // line and follows the same collective path), so rank 0 alone reports.
+  auto report = [rank](const std::string& line) {
+    if (rank == 0) std::cerr << line << "\n";
+  };
   int status = 0;
   {
     CLI::App app{"sphsw: purely Lagrangian SPH for the shallow water equations on a rotating sphere\n"
@@ -20,27 +26,28 @@ int main(int argc, char** argv) {
     std::map<std::string, sphsw::cli::Command> commands;
     sphsw::cli::Command run;
     try {
-      if (ranks > 1)
-        throw std::runtime_error("sphsw runs on one MPI rank for now (the decomposition is issue 6); got " +
-                                 std::to_string(ranks));
       commands["run"] = sphsw::cli::add_run_command(app, argc, argv);
       commands["reference"] = sphsw::cli::add_reference_command(app, argc, argv);
       commands["cases"] = sphsw::cli::add_cases_command(app, argc, argv);
       app.parse(argc, argv);
-      for (auto* sub : app.get_subcommands()) run = commands.at(sub->get_name());
+      for (auto* sub : app.get_subcommands()) {
+        if (ranks > 1 && sub->get_name() != "run")
+          throw std::runtime_error("sphsw " + sub->get_name() + " runs on one rank; got " + std::to_string(ranks));
+        run = commands.at(sub->get_name());
+      }
       status = run ? run() : 0;
     } catch (const CLI::CallForHelp& e) {
-      status = app.exit(e);
+      status = rank == 0 ? app.exit(e) : 0;
     } catch (const CLI::CallForAllHelp& e) {
-      status = app.exit(e);
+      status = rank == 0 ? app.exit(e) : 0;
     } catch (const CLI::CallForVersion& e) {
-      status = app.exit(e);
+      status = rank == 0 ? app.exit(e) : 0;
     } catch (const CLI::ParseError& e) {
       // One line, as for every other error; --help has the details.
-      std::cerr << "sphsw: error: " << e.what() << " (see --help)\n";
+      report(std::string("sphsw: error: ") + e.what() + " (see --help)");
       status = e.get_exit_code() ? e.get_exit_code() : 2;
     } catch (const std::exception& e) {
-      std::cerr << "sphsw: error: " << e.what() << "\n";
+      report(std::string("sphsw: error: ") + e.what());
       status = 2;
     }
   }

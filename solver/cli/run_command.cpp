@@ -5,8 +5,10 @@
 #include "field_file.hpp"
 #include "provenance.hpp"
 #include "registry.hpp"
+#include "restart_file.hpp"
 #include "run_driver.hpp"
 
+#include <mpi.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -53,7 +55,63 @@ struct RunOptions {
   int diagnostics_every = 10;
   bool quiet = false;
   std::string viscosity_switch = "reconstruction";
+  std::string restart; // run file to continue from
+  int rebalance_every = 10;
 };
+
+// A restarted run continues the same run: its case and scheme come from the
+// restart file's attributes, and an option given on the command line must
+// agree with them (otherwise it would not be the run it continues).
+void take_from_restart(RunOptions& o, const format::Attributes& a, const std::string& path) {
+  auto text = [&](const char* name) -> std::string {
+    const auto it = a.text.find(name);
+    if (it == a.text.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + name + "'");
+    return it->second;
+  };
+  auto number = [&](const char* name) -> double {
+    const auto it = a.numbers.find(name);
+    if (it == a.numbers.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + name + "'");
+    return it->second;
+  };
+  if (text("method") != "sph") throw std::runtime_error("cannot restart from '" + path + "': not an SPH run file");
+  auto agree = [&](const std::string& option, auto& field, const auto& value) {
+    if (o.given.count(option) && !(field == value))
+      throw std::invalid_argument("--" + option + " differs from the restart file's value; a restarted run keeps "
+                                  "the case and scheme of the run it continues");
+    field = value;
+  };
+  std::string case_id = text("case");
+  if (o.given.count("case")) {
+    std::string given = o.case_id;
+    for (auto& ch : given) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    if (given != case_id) throw std::invalid_argument("--case differs from the restart file's case " + case_id);
+  }
+  o.case_id = case_id;
+  if (a.numbers.count("alpha") && case_id != "GAL") {
+    std::optional<double> alpha = number("alpha");
+    agree("alpha", o.alpha, alpha);
+  }
+  if (case_id == "GAL") {
+    const bool perturbed = number("perturbed") != 0;
+    agree("perturbed", o.perturbed, perturbed);
+  }
+  agree("particles", o.particles, static_cast<std::size_t>(number("particles")));
+  agree("particle-set", o.point_set, text("particle_set"));
+  agree("kernel", o.kernel, text("kernel"));
+  agree("eta", o.eta, number("eta"));
+  agree("gradient", o.gradient, text("pressure_gradient"));
+  agree("viscosity", o.viscosity, number("viscosity_alpha"));
+  agree("viscosity-beta", o.viscosity_beta, number("viscosity_beta"));
+  agree("viscosity-switch", o.viscosity_switch, text("viscosity_switch"));
+  agree("contact-radius", o.contact, number("contact_radius"));
+  agree("contact-strength", o.contact_strength, number("contact_strength"));
+  agree("cfl", o.cfl, number("cfl"));
+  agree("skin", o.skin, number("skin"));
+  agree("diagnostics-every", o.diagnostics_every, static_cast<int>(number("diagnostics_every")));
+  // Every option is now fixed by the file: the catalog's [solver] table
+  // (already applied when the file was written) must not override it.
+  for (const char* k : {"eta", "cfl", "viscosity", "viscosity-beta", "skin"}) o.given.insert(k);
+}
 
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -65,8 +123,52 @@ std::string format_duration(double seconds) {
   return buf;
 }
 
-int run(const RunOptions& o, int argc, const char* const* argv) {
-  format::Provenance provenance(argc, argv, 1);
+// Per-rank figures of the decomposition, as provenance attributes (they
+// depend on the rank count; the values of the file do not): owned and ghost
+// particles, neighbour ranks, and bytes and messages sent per step.
+void add_parallel_figures(const Simulation& sim, const RunSummary& summary, format::Attributes& a, bool talk) {
+  const ExchangeStatistics x = sim.exchange_statistics();
+  const double steps = std::max<double>(1.0, static_cast<double>(summary.steps));
+  const double mine[7] = {static_cast<double>(sim.particles().owned), static_cast<double>(x.ghosts),
+                          static_cast<double>(x.neighbour_ranks), static_cast<double>(x.bytes) / steps,
+                          static_cast<double>(x.messages) / steps, x.seconds, static_cast<double>(x.migrated)};
+  const int ranks = sim.ranks();
+  std::vector<double> all(7 * static_cast<std::size_t>(ranks));
+  MPI_Gather(mine, 7, MPI_DOUBLE, all.data(), 7, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  if (sim.rank() != 0) return;
+  const char* names[7] = {"owned_particles", "ghost_particles", "neighbour_ranks", "bytes_sent_per_step",
+                          "messages_sent_per_step", "exchange_seconds", "particles_migrated"};
+  for (int k = 0; k < 7; ++k) {
+    std::string list;
+    for (int r = 0; r < ranks; ++r) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s%.6g", r ? " " : "", all[7 * r + k]);
+      list += buf;
+    }
+    a.text[std::string("rank_") + names[k]] = list; // one value per rank
+  }
+  a.numbers["neighbour_list_rebuilds"] = static_cast<double>(sim.rebuilds());
+  if (talk && ranks > 1)
+    for (int r = 0; r < ranks; ++r)
+      std::fprintf(stderr,
+                   "  rank %d: %.0f owned, %.0f ghosts, %.0f neighbour ranks, %.0f bytes and %.1f messages sent per "
+                   "step, %.1f s in exchanges\n",
+                   r, all[7 * r], all[7 * r + 1], all[7 * r + 2], all[7 * r + 3], all[7 * r + 4], all[7 * r + 5]);
+}
+
+int run(RunOptions o, int argc, const char* const* argv) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  format::Provenance provenance(argc, argv, ranks);
+  std::optional<RestartFile> restart;
+  if (!o.restart.empty()) {
+    restart = read_restart(o.restart);
+    take_from_restart(o, restart->attributes, o.restart);
+  } else if (o.case_id.empty()) {
+    throw std::invalid_argument("--case is required (or --restart RUN.nc)");
+  }
+  const double start_day = restart ? restart->state.time / earth::day : 0.0;
   CaseOptions co;
   co.alpha = o.alpha;
   if (o.perturbed) co.perturbed = true;
@@ -89,21 +191,41 @@ int run(const RunOptions& o, int argc, const char* const* argv) {
         catalog_note += (catalog_note.empty() ? "" : ", ") + key + " = " + std::to_string(value);
       }
   if (!(days > 0) || !std::isfinite(days)) throw std::invalid_argument("--days must be positive");
+  if (restart && !(days > start_day))
+    throw std::invalid_argument("--days (the day the run ends, counted from the case's start) must exceed the "
+                                "restart file's last day " + std::to_string(start_day));
   std::vector<double> output_days;
   if (!o.output_days.empty()) {
     output_days = parse_number_list(o.output_days, "--output-days");
   } else {
     for (double d : test_case->default_output_days())
-      if (d < days) output_days.push_back(d);
+      if (d < days && d > start_day) output_days.push_back(d);
   }
   for (double d : output_days)
-    if (!(d > 0 && d <= days * (1 + 1e-12)))
-      throw std::invalid_argument("--output-days must lie in (0, --days]");
+    if (!(d > start_day && d <= days * (1 + 1e-12)))
+      throw std::invalid_argument(restart ? "--output-days must lie in (restart day, --days]"
+                                          : "--output-days must lie in (0, --days]");
   if (std::find(output_days.begin(), output_days.end(), days) == output_days.end()) output_days.push_back(days);
   std::sort(output_days.begin(), output_days.end());
   output_days.erase(std::unique(output_days.begin(), output_days.end()), output_days.end());
   if (o.diagnostics_every < 1) throw std::invalid_argument("--diagnostics-every must be >= 1");
-  format::check_writable(o.out);
+  if (o.rebalance_every < 0) throw std::invalid_argument("--rebalance-every must be >= 0");
+  {
+    // The root rank writes; it checks, and every rank learns the verdict.
+    std::string problem;
+    if (rank == 0) {
+      try {
+        format::check_writable(o.out);
+      } catch (const std::exception& e) {
+        problem = e.what();
+      }
+    }
+    int length = static_cast<int>(problem.size());
+    MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    problem.resize(static_cast<std::size_t>(length));
+    MPI_Bcast(problem.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+    if (!problem.empty()) throw std::runtime_error(problem);
+  }
 
   SimulationSettings s;
   s.particles = settings.particles;
@@ -118,27 +240,34 @@ int run(const RunOptions& o, int argc, const char* const* argv) {
   s.scheme.viscosity_switch = viscosity_switch_from_name(settings.viscosity_switch);
   s.scheme.contact_radius = settings.contact;
   s.scheme.contact_strength = settings.contact_strength;
+  s.communicator = MPI_COMM_WORLD;
+  s.rebalance_every = o.rebalance_every;
   Simulation sim(*test_case, s);
-  const InitialisationReport init = sim.initialise();
-  if (!o.quiet) {
+  const InitialisationReport init = restart ? sim.initialise(restart->state) : sim.initialise();
+  if (restart) restart->state = ParticleSnapshot{}; // the particles are the simulation's now
+  const bool talk = !o.quiet && rank == 0;
+  if (talk && restart)
+    std::fprintf(stderr, "sphsw: restart from %s at day %g (step %ld)\n", o.restart.c_str(), start_day, sim.steps());
+  if (talk) {
     std::fprintf(stderr,
                  "sphsw: %s, N = %zu (%s), H = %.1f km, %.1f neighbours, spacing min/mean %.3f, "
-                 "mass fit: %d iterations, depth error %.2e\n",
-                 test_case->label().c_str(), sim.particles().owned, point_set_name(s.point_set).c_str(),
+                 "mass fit: %d iterations, depth error %.2e, %d rank(s)\n",
+                 test_case->label().c_str(), sim.global_particles(), point_set_name(s.point_set).c_str(),
                  init.smoothing_length / 1e3, init.mean_neighbours, init.point_quality.ratio(),
-                 init.mass_fit.iterations, init.mass_fit.max_relative_error);
+                 init.mass_fit.iterations, init.mass_fit.max_relative_error, ranks);
   }
 
   RunRecorder recorder(sim);
   RunSchedule schedule;
   for (double d : output_days) schedule.output_times.push_back(d * earth::day);
   schedule.diagnostics_every = o.diagnostics_every;
-  const bool terminal = ::isatty(STDERR_FILENO) && !o.quiet;
+  const bool terminal = ::isatty(STDERR_FILENO) && talk;
   const double end = schedule.output_times.back();
+  const double t_start = sim.time();
   auto progress = [&](double t, long steps, double wall, bool output) {
-    if (o.quiet) return;
+    if (!talk) return;
     const double rate = wall > 0 ? steps / wall : 0;
-    const double eta_s = t > 0 ? wall * (end - t) / t : NAN;
+    const double eta_s = t > t_start ? wall * (end - t) / (t - t_start) : NAN;
     if (terminal) {
       std::fprintf(stderr, "\r  day %7.3f / %g   %7.1f steps/s   ETA %-8s", t / earth::day, end / earth::day, rate,
                    format_duration(eta_s).c_str());
@@ -157,8 +286,8 @@ int run(const RunOptions& o, int argc, const char* const* argv) {
   for (const auto& [k, v] : test_case->parameters()) a.numbers[k] = v;
   if (test_case->id() == "GAL") a.numbers["perturbed"] = o.perturbed ? 1 : 0;
   a.text["method"] = "sph";
-  a.text["resolution"] = "N" + std::to_string(sim.particles().owned);
-  a.numbers["particles"] = static_cast<double>(sim.particles().owned);
+  a.text["resolution"] = "N" + std::to_string(sim.global_particles());
+  a.numbers["particles"] = static_cast<double>(sim.global_particles());
   a.text["particle_set"] = point_set_name(s.point_set);
   a.numbers["particle_spacing_min_over_mean"] = init.point_quality.ratio();
   a.text["kernel"] = kernel_name(s.scheme.kernel);
@@ -172,17 +301,25 @@ int run(const RunOptions& o, int argc, const char* const* argv) {
   a.numbers["contact_radius"] = s.scheme.contact_radius;
   a.numbers["contact_strength"] = s.scheme.contact_strength;
   a.numbers["cfl"] = s.cfl;
+  a.numbers["skin"] = s.scheme.skin;
+  a.numbers["diagnostics_every"] = o.diagnostics_every;
+  if (restart) {
+    a.text["restart_from"] = o.restart;
+    a.numbers["restart_day"] = start_day;
+  }
   if (!catalog_note.empty()) a.text["catalog_solver_settings"] = catalog_note;
   a.numbers["time_step"] = summary.mean_time_step;
   a.numbers["steps"] = static_cast<double>(summary.steps);
   a.numbers["mass_fit_depth_error"] = init.mass_fit.max_relative_error;
   a.numbers["days"] = end / earth::day;
+  add_parallel_figures(sim, summary, a, talk);
   provenance.add_to(a);
   recorder.write(o.out, a, summary.steps);
-  if (!o.quiet)
-    std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step)\n", o.out.c_str(),
+  if (talk)
+    std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step per rank)\n", o.out.c_str(),
                  summary.steps, summary.wall_seconds,
-                 1e6 * summary.wall_seconds / (static_cast<double>(summary.steps) * sim.particles().owned));
+                 1e6 * summary.wall_seconds * ranks /
+                     (static_cast<double>(summary.steps) * static_cast<double>(sim.global_particles())));
   return 0;
 }
 
@@ -191,7 +328,11 @@ int run(const RunOptions& o, int argc, const char* const* argv) {
 Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
   auto o = std::make_shared<RunOptions>();
   auto* sub = app.add_subcommand("run", "Run a test case and write a run file (netCDF-4, CF-1.8).");
-  sub->add_option("--case", o->case_id, "Case id: W1..W7, GAL, LSB (case-insensitive)")->required();
+  sub->add_option("--case", o->case_id, "Case id: W1..W7, GAL, LSB (case-insensitive); required unless --restart");
+  sub->add_option("--restart", o->restart,
+                  "Continue from this run file's last particle state (bitwise the same as an unsplit run; case "
+                  "and scheme are the file's; --days is the day the run ends)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--alpha", o->alpha, "Rotation angle alpha [rad] (W1, W2, W3), in [0, pi]");
   sub->add_flag("--perturbed", o->perturbed, "Perturbed variant (GAL)");
   sub->add_option("--particles,-N", o->particles, "Number of particles (>= 642; 10*4^k+2 gives icosahedral sets)")
@@ -218,8 +359,17 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
       ->each([o](const std::string&) { o->given.insert("skin"); });
   sub->add_option("--particle-set", o->point_set, "auto | icosahedral | fibonacci")->capture_default_str();
   sub->add_option("--diagnostics-every", o->diagnostics_every, "Steps between diagnostics")->capture_default_str();
+  sub->add_option("--rebalance-every", o->rebalance_every,
+                  "Neighbour-list rebuilds between load re-balancing of the ranks (0: never)")
+      ->capture_default_str();
   sub->add_flag("--quiet,-q", o->quiet, "No progress output");
-  return [o, argc, argv] { return run(*o, argc, argv); };
+  return [o, sub, argc, argv] {
+    for (const char* name : {"case", "alpha", "perturbed", "particles", "cfl", "eta", "kernel", "gradient",
+                             "viscosity", "viscosity-beta", "viscosity-switch", "contact-radius",
+                             "contact-strength", "skin", "particle-set", "diagnostics-every"})
+      if (sub->count(std::string("--") + name) > 0) o->given.insert(name);
+    return run(*o, argc, argv);
+  };
 }
 
 } // namespace sphsw::cli

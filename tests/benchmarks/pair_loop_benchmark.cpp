@@ -4,6 +4,8 @@
 #include "registry.hpp"
 #include "simulation.hpp"
 
+#include <mpi.h>
+
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -27,6 +29,7 @@ struct CpuClock {
 static double seconds_since(double t0) { return CpuClock::now() - t0; }
 
 int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv); // a Simulation communicates, even on one rank
   std::vector<std::size_t> sizes;
   for (int i = 1; i < argc; ++i) sizes.push_back(std::strtoul(argv[i], nullptr, 10));
   if (sizes.empty()) sizes = {10242, 40962};
@@ -72,5 +75,6 @@ int main(int argc, char** argv) {
               std::max(1u, static_cast<unsigned>(sysconf(_SC_NPROCESSORS_ONLN))));
   std::printf(" neighbours: inside the support. The depth pass visits every listed pair, the\n"
               " Verlet skin included; the force pass only the pairs inside the support. W6 after 5 steps.)\n");
+  MPI_Finalize();
   return 0;
 }

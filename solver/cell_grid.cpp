@@ -1,0 +1,43 @@
+#include "cell_grid.hpp"
+
+#include <stdexcept>
+
+namespace sphsw {
+
+SphericalCellGrid::SphericalCellGrid(double cell_angle) {
+  constexpr double pi = std::numbers::pi;
+  if (!(cell_angle > 0)) throw std::invalid_argument("cell grid: the cell angle must be positive");
+  bands_ = std::max(1, static_cast<int>(std::floor(pi / cell_angle)));
+  band_height_ = pi / bands_;
+  band_cells_.resize(bands_);
+  band_first_.resize(bands_ + 1);
+  band_first_[0] = 0;
+  for (int b = 0; b < bands_; ++b) {
+    const double lat_mid = -pi / 2 + (b + 0.5) * band_height_;
+    band_cells_[b] = std::max(1, static_cast<int>(std::floor(2 * pi * std::cos(lat_mid) / cell_angle)));
+    band_first_[b + 1] = band_first_[b] + band_cells_[b];
+  }
+}
+
+std::size_t SphericalCellGrid::cell_of(const Vec3& p) const {
+  constexpr double pi = std::numbers::pi;
+  const double lat = std::asin(std::clamp(p.z(), -1.0, 1.0));
+  double lon = std::atan2(p.y(), p.x());
+  if (lon < 0) lon += 2 * pi;
+  const int b = std::clamp(static_cast<int>(std::floor((lat + pi / 2) / band_height_)), 0, bands_ - 1);
+  const int nc = band_cells_[b];
+  const int c = std::clamp(static_cast<int>(std::floor(lon / (2 * pi) * nc)), 0, nc - 1);
+  return band_first_[b] + static_cast<std::size_t>(c);
+}
+
+Vec3 SphericalCellGrid::cell_centre(std::size_t cell) const {
+  constexpr double pi = std::numbers::pi;
+  const auto it = std::upper_bound(band_first_.begin(), band_first_.end(), cell);
+  const int b = static_cast<int>(it - band_first_.begin()) - 1;
+  if (band_cells_[b] == 1 && (b == 0 || b == bands_ - 1)) return {0.0, 0.0, b == 0 ? -1.0 : 1.0}; // polar cap
+  const double lat = -pi / 2 + (b + 0.5) * band_height_;
+  const double lon = (static_cast<double>(cell - band_first_[b]) + 0.5) * 2 * pi / band_cells_[b];
+  return {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
+}
+
+} // namespace sphsw

@@ -1,0 +1,26 @@
+// The restart: a run file's particles group at its last time, plus the
+// group "restart" with what that group lacks for a bitwise continuation
+// (ParticleSnapshot: the accelerations of the last force evaluation, the
+// vorticity, the inputs of the viscosity switch, the step count).
+#pragma once
+
+#include "field_file.hpp"
+#include "particle_snapshot.hpp"
+
+#include <string>
+
+namespace sphsw {
+
+// Defines and writes the group "restart" of a run file being written.
+void write_restart_group(int ncid, const ParticleSnapshot& last);
+
+struct RestartFile {
+  ParticleSnapshot state;         // the last time level, global-id order
+  format::Attributes attributes;  // the run file's global attributes
+};
+
+// Reads the last time level of a run file for a restart. Throws with one
+// line naming the file and what is missing.
+RestartFile read_restart(const std::string& path);
+
+} // namespace sphsw
