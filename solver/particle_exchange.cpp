@@ -107,8 +107,8 @@ void ParticleExchange::exchange_records(const std::vector<std::vector<double>>& 
     send_displs[r] = checked_int(total_out);
     total_out += outgoing[r].size();
     if (r != rank_ && send_counts[r] > 0) {
-      ++stats_.messages;
-      stats_.bytes += static_cast<long long>(sizeof(double)) * send_counts[r];
+      ++stats_.rebuild_messages;
+      stats_.rebuild_bytes += static_cast<long long>(sizeof(double)) * send_counts[r];
     }
   }
   std::vector<double> flat;
@@ -237,8 +237,8 @@ void ParticleExchange::update_ghosts(const std::vector<ParticleField>& fields) {
         for (int c = 0; c < f.width; ++c) buffer.push_back((*f.values)[f.width * i + c]);
     requests.emplace_back();
     MPI_Isend(buffer.data(), checked_int(buffer.size()), MPI_DOUBLE, r, tag, comm_, &requests.back());
-    ++stats_.messages;
-    stats_.bytes += static_cast<long long>(sizeof(double) * buffer.size());
+    ++stats_.refresh_messages;
+    stats_.refresh_bytes += static_cast<long long>(sizeof(double) * buffer.size());
   }
   MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   for (const auto& f : fields) {

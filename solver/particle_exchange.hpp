@@ -30,7 +30,10 @@ struct ExchangeStatistics {
   std::size_t neighbour_ranks = 0;      // ranks this one exchanges ghosts with
   std::size_t ghosts = 0;               // ghost copies held here
   std::size_t ghosts_sent = 0;          // copies of owned particles sent away
-  long long messages = 0, bytes = 0;    // sent, since the start (all kinds)
+  // Sent since the start: ghost refreshes (every step) and the all-to-all
+  // exchanges of migration and ghost building (at list rebuilds).
+  long long refresh_messages = 0, refresh_bytes = 0;
+  long long rebuild_messages = 0, rebuild_bytes = 0;
   long long migrated = 0;               // particles sent away by migrations
   double seconds = 0;                   // wall seconds inside exchanges
 };

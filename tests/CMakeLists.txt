@@ -30,3 +30,20 @@ add_test(NAME analytic_references
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cases/check_analytic_references.py
                  $<TARGET_FILE:sphsw> ${CMAKE_SOURCE_DIR}/reference/analytic)
 add_test(NAME cases_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_cases_cli.sh $<TARGET_FILE:sphsw>)
+
+# MPI: the parallel parts at 1, 2 and 4 ranks (tests/mpi). Each rank also
+# computes the serial answer; the parallel one must equal it bitwise.
+find_program(MPIEXEC_PROGRAM NAMES mpiexec mpirun REQUIRED)
+add_executable(mpi_tests mpi/test_parallel.cpp support/gtest_mpi_main.cpp)
+target_link_libraries(mpi_tests PRIVATE sphsw_solver GTest::gtest)
+foreach(ranks 1 2 4)
+  # --oversubscribe: more ranks than this machine's cores are fine for tests.
+  add_test(NAME mpi_tests_${ranks}_ranks
+           COMMAND ${MPIEXEC_PROGRAM} --oversubscribe -n ${ranks} $<TARGET_FILE:mpi_tests>)
+  set_tests_properties(mpi_tests_${ranks}_ranks PROPERTIES
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" PROCESSORS ${ranks})
+endforeach()
+add_test(NAME mpi_w6_rank_counts_and_restart
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_w6_rank_counts.sh $<TARGET_FILE:sphsw> ${MPIEXEC_PROGRAM}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mpi_w6_runs)
+set_tests_properties(mpi_w6_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200)

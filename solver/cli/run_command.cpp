@@ -129,31 +129,38 @@ std::string format_duration(double seconds) {
 void add_parallel_figures(const Simulation& sim, const RunSummary& summary, format::Attributes& a, bool talk) {
   const ExchangeStatistics x = sim.exchange_statistics();
   const double steps = std::max<double>(1.0, static_cast<double>(summary.steps));
-  const double mine[7] = {static_cast<double>(sim.particles().owned), static_cast<double>(x.ghosts),
-                          static_cast<double>(x.neighbour_ranks), static_cast<double>(x.bytes) / steps,
-                          static_cast<double>(x.messages) / steps, x.seconds, static_cast<double>(x.migrated)};
+  constexpr int K = 9;
+  const double mine[K] = {static_cast<double>(sim.particles().owned), static_cast<double>(x.ghosts),
+                          static_cast<double>(x.neighbour_ranks),
+                          static_cast<double>(x.refresh_bytes) / steps, static_cast<double>(x.refresh_messages) / steps,
+                          static_cast<double>(x.rebuild_bytes) / steps, static_cast<double>(x.rebuild_messages) / steps,
+                          x.seconds, static_cast<double>(x.migrated)};
   const int ranks = sim.ranks();
-  std::vector<double> all(7 * static_cast<std::size_t>(ranks));
-  MPI_Gather(mine, 7, MPI_DOUBLE, all.data(), 7, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::vector<double> all(K * static_cast<std::size_t>(ranks));
+  MPI_Gather(mine, K, MPI_DOUBLE, all.data(), K, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   if (sim.rank() != 0) return;
-  const char* names[7] = {"owned_particles", "ghost_particles", "neighbour_ranks", "bytes_sent_per_step",
-                          "messages_sent_per_step", "exchange_seconds", "particles_migrated"};
-  for (int k = 0; k < 7; ++k) {
+  const char* names[K] = {"owned_particles", "ghost_particles", "neighbour_ranks",
+                          "ghost_refresh_bytes_per_step", "ghost_refresh_messages_per_step",
+                          "rebuild_bytes_per_step", "rebuild_messages_per_step", "exchange_seconds",
+                          "particles_migrated"};
+  for (int k = 0; k < K; ++k) {
     std::string list;
     for (int r = 0; r < ranks; ++r) {
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%s%.6g", r ? " " : "", all[7 * r + k]);
+      std::snprintf(buf, sizeof buf, "%s%.6g", r ? " " : "", all[K * r + k]);
       list += buf;
     }
     a.text[std::string("rank_") + names[k]] = list; // one value per rank
   }
   a.numbers["neighbour_list_rebuilds"] = static_cast<double>(sim.rebuilds());
   if (talk && ranks > 1)
-    for (int r = 0; r < ranks; ++r)
+    for (int r = 0; r < ranks; ++r) {
+      const double* f = &all[K * r];
       std::fprintf(stderr,
-                   "  rank %d: %.0f owned, %.0f ghosts, %.0f neighbour ranks, %.0f bytes and %.1f messages sent per "
-                   "step, %.1f s in exchanges\n",
-                   r, all[7 * r], all[7 * r + 1], all[7 * r + 2], all[7 * r + 3], all[7 * r + 4], all[7 * r + 5]);
+                   "  rank %d: %.0f owned, %.0f ghosts, %.0f neighbour ranks; per step: ghost refresh %.0f bytes in "
+                   "%.1f messages, rebuilds %.0f bytes in %.1f messages; %.1f s in exchanges\n",
+                   r, f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7]);
+    }
 }
 
 int run(RunOptions o, int argc, const char* const* argv) {

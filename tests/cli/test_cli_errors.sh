@@ -46,6 +46,18 @@ fi
 cp "$work/good.nc" "$work/keep.nc"
 "$sphsw" run --case W2 --particles 100 --days 1 --out "$work/good.nc" 2>/dev/null
 if cmp -s "$work/good.nc" "$work/keep.nc"; then echo "ok   good result kept"; else echo "FAIL good result overwritten"; failures=$((failures + 1)); fi
+# Restarts: from a file that is not an SPH run file, to a day before the
+# file's last, and with a scheme that differs from the file's.
+expect_error "restart: missing file"     run --restart "$work/none.nc" --days 1 --out "$work/out.nc"
+expect_error "restart: not a run file"   run --restart "$work/stderr" --days 1 --out "$work/out.nc"
+expect_error "restart: day not after"    run --restart "$work/good.nc" --days 0.05 --out "$work/out.nc"
+expect_error "restart: other scheme"     run --restart "$work/good.nc" --days 0.1 --eta 2 --out "$work/out.nc"
+expect_error "restart: other case"       run --restart "$work/good.nc" --case W5 --days 0.1 --out "$work/out.nc"
+if "$sphsw" run --restart "$work/good.nc" --days 0.1 --out "$work/continued.nc" -q 2>"$work/stderr"; then
+  echo "ok   restart continues"
+else
+  echo "FAIL restart: $(cat "$work/stderr")"; failures=$((failures + 1))
+fi
 "$sphsw" --help >/dev/null && "$sphsw" run --help >/dev/null && echo "ok   --help" || { echo "FAIL --help"; failures=$((failures + 1)); }
 
 [ "$failures" -eq 0 ]
