@@ -30,10 +30,34 @@ std::size_t SphericalCellGrid::cell_of(const Vec3& p) const {
   return band_first_[b] + static_cast<std::size_t>(c);
 }
 
+int SphericalCellGrid::band_of(std::size_t cell) const {
+  const auto it = std::upper_bound(band_first_.begin(), band_first_.end(), cell);
+  return static_cast<int>(it - band_first_.begin()) - 1;
+}
+
+double SphericalCellGrid::cell_radius(std::size_t cell) const {
+  constexpr double pi = std::numbers::pi;
+  const int b = band_of(cell);
+  const bool polar = b == 0 || b == bands_ - 1;
+  if (band_cells_[b] == 1) return polar ? band_height_ : pi; // a cap; a whole ring (never near the centre)
+  // The farthest point of a lat-lon rectangle from its centre is a corner:
+  // along each edge the distance grows monotonically away from the midpoint.
+  const Vec3 c = cell_centre(cell);
+  const double lat0 = -pi / 2 + b * band_height_, lat1 = lat0 + band_height_;
+  const double w = 2 * pi / band_cells_[b];
+  const double lon0 = static_cast<double>(cell - band_first_[b]) * w, lon1 = lon0 + w;
+  double r = 0;
+  for (double lat : {lat0, lat1})
+    for (double lon : {lon0, lon1}) {
+      const Vec3 q(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+      r = std::max(r, std::atan2(c.cross(q).norm(), c.dot(q)));
+    }
+  return r;
+}
+
 Vec3 SphericalCellGrid::cell_centre(std::size_t cell) const {
   constexpr double pi = std::numbers::pi;
-  const auto it = std::upper_bound(band_first_.begin(), band_first_.end(), cell);
-  const int b = static_cast<int>(it - band_first_.begin()) - 1;
+  const int b = band_of(cell);
   if (band_cells_[b] == 1 && (b == 0 || b == bands_ - 1)) return {0.0, 0.0, b == 0 ? -1.0 : 1.0}; // polar cap
   const double lat = -pi / 2 + (b + 0.5) * band_height_;
   const double lon = (static_cast<double>(cell - band_first_[b]) + 0.5) * 2 * pi / band_cells_[b];

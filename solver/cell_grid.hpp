@@ -33,13 +33,17 @@ public:
   std::size_t cell_count() const { return band_first_.back(); }
   // Cell of a unit vector, in band-major order.
   std::size_t cell_of(const Vec3& unit_point) const;
-  // Unit vector at the centre of a cell (band and longitude midpoints).
+  // Unit vector at the centre of a cell (band and longitude midpoints; the
+  // pole for a polar cap).
   Vec3 cell_centre(std::size_t cell) const;
+  // Largest central angle from the centre to a point of the cell [rad].
+  double cell_radius(std::size_t cell) const;
   // Calls f(cell) once for every cell that may hold a point within central
   // angle rho of 'unit_query' (a superset: the cap's lat-lon bounding box).
   template <class F> void for_each_cell_in_cap(const Vec3& unit_query, double rho, F&& f) const;
 
 private:
+  int band_of(std::size_t cell) const;
   int bands_ = 1;
   double band_height_ = 0;
   std::vector<int> band_cells_;         // longitude cells per band

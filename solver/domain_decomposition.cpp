@@ -39,7 +39,8 @@ std::uint64_t hilbert_index(const Vec3& point, int bits) {
   return h;
 }
 
-DomainDecomposition::DomainDecomposition(double cell_angle, int ranks) : cells_(cell_angle), ranks_(ranks) {
+DomainDecomposition::DomainDecomposition(double cell_angle, int ranks)
+    : cells_(cell_angle), ranks_(ranks), halo_angle_(cell_angle) {
   if (ranks < 1) throw std::invalid_argument("domain decomposition: at least one rank is needed");
   const std::size_t cells = cells_.cell_count();
   std::vector<std::uint64_t> key(cells);
@@ -50,6 +51,8 @@ DomainDecomposition::DomainDecomposition(double cell_angle, int ranks) : cells_(
                    [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
   curve_position_.resize(cells);
   for (std::size_t k = 0; k < cells; ++k) curve_position_[curve_order_[k]] = k;
+  cell_radius_.resize(cells);
+  for (std::size_t c = 0; c < cells; ++c) cell_radius_[c] = cells_.cell_radius(c);
   balance(std::vector<std::int64_t>(cells, 1));
 }
 
@@ -69,6 +72,13 @@ void DomainDecomposition::balance(const std::vector<std::int64_t>& weight) {
     owner_[c] = static_cast<int>(std::min<std::int64_t>(ranks_ - 1, mid2 * ranks_ / (2 * total)));
     before += weight[c];
   }
+  // A point of cell c is within cell_radius(c) of its centre, so every point
+  // within the ghost depth of it lies within depth + radius of the centre.
+  interior_.assign(cells, 1);
+  for (std::size_t c = 0; c < cells; ++c)
+    cells_.for_each_cell_in_cap(cells_.cell_centre(c), halo_angle_ + cell_radius_[c], [&](std::size_t other) {
+      if (owner_[other] != owner_[c]) interior_[c] = 0;
+    });
 }
 
 } // namespace sphsw

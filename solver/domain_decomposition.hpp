@@ -21,15 +21,20 @@ namespace sphsw {
 
 class DomainDecomposition {
 public:
-  // cell_angle: the angular size of the cells [rad]; ranks >= 1.
+  // cell_angle: the angular size of the cells [rad], also the ghost depth;
+  // ranks >= 1.
   DomainDecomposition(double cell_angle, int ranks);
 
   const SphericalCellGrid& cells() const { return cells_; }
   int ranks() const { return ranks_; }
+  double halo_angle() const { return halo_angle_; }
 
   // Cuts the curve into runs of equal total weight (global particle counts
   // per cell, the same on every rank).
   void balance(const std::vector<std::int64_t>& weight_per_cell);
+  // Whether every point within the ghost depth of every point of the cell
+  // lies in cells of the same owner: its particles are nobody's ghosts.
+  bool interior(std::size_t cell) const { return interior_[cell] != 0; }
 
   int owner_of_cell(std::size_t cell) const { return owner_[cell]; }
   int owner_of(const Vec3& unit_point) const { return owner_[cells_.cell_of(unit_point)]; }
@@ -42,6 +47,9 @@ private:
   std::vector<std::size_t> curve_order_;    // cells in curve order
   std::vector<std::size_t> curve_position_; // inverse of curve_order_
   std::vector<int> owner_;
+  std::vector<char> interior_;
+  std::vector<double> cell_radius_;
+  double halo_angle_;
 };
 
 // Index along a 3D Hilbert curve of a point of the cube [-1, 1]^3, with

@@ -170,6 +170,7 @@ void ParticleExchange::migrate(Particles& p, const std::vector<ParticleField>& e
 void ParticleExchange::build_ghosts(Particles& p, const std::vector<ParticleField>& extra,
                                     const DomainDecomposition& d, double rho, double radius) {
   Stopwatch watch(stats_.seconds);
+  if (rho > d.halo_angle()) throw std::logic_error("build_ghosts: rho exceeds the decomposition's ghost depth");
   resize_all(p, extra, p.owned);
   const auto all = with_particles(p, extra);
   const int width = record_width(all);
@@ -178,6 +179,7 @@ void ParticleExchange::build_ghosts(Particles& p, const std::vector<ParticleFiel
   std::vector<std::size_t> stamp(ranks_, 0);
   std::vector<std::vector<double>> outgoing(ranks_);
   for (std::size_t i = 0; i < owned_; ++i) {
+    if (d.interior(d.cells().cell_of(p.position(i) / radius))) continue; // no rank is near
     d.cells().for_each_cell_in_cap(p.position(i) / radius, rho, [&](std::size_t cell) {
       const int r = d.owner_of_cell(cell);
       if (r == rank_ || stamp[r] == i + 1) return;
