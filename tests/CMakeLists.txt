@@ -47,3 +47,7 @@ add_test(NAME mpi_w6_rank_counts_and_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_w6_rank_counts.sh $<TARGET_FILE:sphsw> ${MPIEXEC_PROGRAM}
                  ${CMAKE_CURRENT_BINARY_DIR}/mpi_w6_runs)
 set_tests_properties(mpi_w6_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200)
+add_test(NAME mpi_cases_rank_counts_and_restart
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_cases_rank_counts.sh $<TARGET_FILE:sphsw> ${MPIEXEC_PROGRAM}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mpi_case_runs)
+set_tests_properties(mpi_cases_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200)

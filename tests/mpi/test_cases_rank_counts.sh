@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Every case and scheme variant keeps the guarantee (docs/parallel.md): at
+# N = 2562 for one day, a run on 3 ranks equals the run on 1 rank bitwise in
+# its values, and a run restarted at day 0.5 on 2 ranks equals the unsplit
+# run at the common times. Covers what the W6 acceptance test does not:
+# advection only (W1: carried particle volumes, no ghosts), topography,
+# the Balsara switch (its lagged factor) and the symmetric gradient.
+# Usage: test_cases_rank_counts.sh SPHSW MPIEXEC [WORKDIR]
+set -uo pipefail
+sphsw=$1
+mpiexec=$2
+work=${3:-$(mktemp -d)}
+here=$(cd "$(dirname "$0")" && pwd)
+compare=(/usr/bin/python3 "$here/compare_run_files.py" --ignore-attributes --skip-variable diagnostics/wall_seconds)
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mkdir -p "$work"
+status=0
+variants=("--case W1 --alpha 0.05" "--case W2 --alpha 1.5207963" "--case W3 --alpha 1.0471976"
+          "--case W5" "--case GAL --perturbed" "--case LSB" "--case W6 --viscosity-switch balsara"
+          "--case W6 --gradient symmetric --viscosity 0")
+for args in "${variants[@]}"; do
+  # shellcheck disable=SC2086
+  "$mpiexec" -n 1 "$sphsw" run $args --particles 2562 --days 1 --output-days 0.5,1 -q --out "$work/one.nc" &&
+  "$mpiexec" --oversubscribe -n 3 "$sphsw" run $args --particles 2562 --days 1 --output-days 0.5,1 -q --out "$work/three.nc" &&
+  "$mpiexec" -n 1 "$sphsw" run $args --particles 2562 --days 0.5 -q --out "$work/half.nc" &&
+  "$mpiexec" --oversubscribe -n 2 "$sphsw" run --restart "$work/half.nc" --days 1 -q --out "$work/continued.nc" ||
+    { echo "FAIL $args: a run failed"; status=1; continue; }
+  if ! "${compare[@]}" "$work/one.nc" "$work/three.nc" > "$work/ranks.txt"; then
+    echo "FAIL $args: 1 and 3 ranks differ"; grep -v ' same' "$work/ranks.txt"; status=1
+  elif ! "${compare[@]}" --times-of-b "$work/one.nc" "$work/continued.nc" > "$work/restart.txt"; then
+    echo "FAIL $args: restarted run differs"; grep -v ' same' "$work/restart.txt"; status=1
+  else
+    echo "ok   $args: 3 ranks and restart bitwise equal"
+  fi
+done
+exit $status
