@@ -13,6 +13,12 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv);
 Command add_reference_command(CLI::App& app, int argc, const char* const* argv);
 Command add_cases_command(CLI::App& app, int argc, const char* const* argv);
 
+// True while the ranks are inside collective calls of a run (from the
+// Simulation's construction to the last gather). An error raised on one rank
+// there could leave the others waiting in a collective for ever, so main()
+// aborts the whole job instead of returning.
+bool& in_collective_phase();
+
 // Parses "1,2,5" into numbers; throws std::invalid_argument.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option);
 

@@ -47,6 +47,12 @@ int main(int argc, char** argv) {
       report(std::string("sphsw: error: ") + e.what() + " (see --help)");
       status = e.get_exit_code() ? e.get_exit_code() : 2;
     } catch (const std::exception& e) {
+      if (sphsw::cli::in_collective_phase()) {
+        // Maybe this rank alone failed, and the others wait in a collective:
+        // say it from here and end the whole job.
+        std::cerr << "sphsw: error: " << e.what() << (rank ? " (rank " + std::to_string(rank) + ")" : "") << "\n";
+        MPI_Abort(MPI_COMM_WORLD, 2);
+      }
       report(std::string("sphsw: error: ") + e.what());
       status = 2;
     }

@@ -41,6 +41,11 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   return out;
 }
 
+bool& in_collective_phase() {
+  static bool flag = false;
+  return flag;
+}
+
 namespace {
 
 struct RunOptions {
@@ -249,6 +254,7 @@ int run(RunOptions o, int argc, const char* const* argv) {
   s.scheme.contact_strength = settings.contact_strength;
   s.communicator = MPI_COMM_WORLD;
   s.rebalance_every = o.rebalance_every;
+  in_collective_phase() = ranks > 1;
   Simulation sim(*test_case, s);
   const InitialisationReport init = restart ? sim.initialise(restart->state) : sim.initialise();
   if (restart) restart->state = ParticleSnapshot{}; // the particles are the simulation's now
@@ -320,6 +326,7 @@ int run(RunOptions o, int argc, const char* const* argv) {
   a.numbers["mass_fit_depth_error"] = init.mass_fit.max_relative_error;
   a.numbers["days"] = end / earth::day;
   add_parallel_figures(sim, summary, a, talk);
+  in_collective_phase() = false; // the root writes alone from here
   provenance.add_to(a);
   recorder.write(o.out, a, summary.steps);
   if (talk)
