@@ -62,8 +62,11 @@ struct SchemeOptions {
   // rigid motions of one. Pairwise and central: it conserves angular momentum.
   double contact_radius = 0.0;
   double contact_strength = 1.0;
-  // Verlet skin as a fraction of the support.
-  double skin = 0.15;
+  // Verlet skin as a fraction of the support. The results do not depend on
+  // it (the pairs inside the support are the same for any valid list); it
+  // trades list rebuilds against listed pairs: at N = 40962 (W6, one core)
+  // 0.3 ran 10 % faster than 0.15 (rebuilds every 4 steps instead of 2).
+  double skin = 0.3;
 };
 
 } // namespace sphsw

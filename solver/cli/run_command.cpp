@@ -56,7 +56,7 @@ struct RunOptions {
   double days = 0;
   bool days_given = false;
   std::set<std::string> given; // scheme options set on the command line
-  double cfl = 0.4, eta = 1.5, viscosity = 1.0, viscosity_beta = 0.0, skin = 0.15, contact = 0.0, contact_strength = 1.0;
+  double cfl = 0.4, eta = 1.5, viscosity = 1.0, viscosity_beta = 0.0, skin = 0.3, contact = 0.0, contact_strength = 1.0;
   int diagnostics_every = 10;
   bool quiet = false;
   std::string viscosity_switch = "reconstruction";

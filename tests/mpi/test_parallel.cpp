@@ -165,9 +165,11 @@ struct RunResult {
 
 // Steps of a fixed dt; the list rebuilds (and so migrations and
 // re-balancing, every rebuild here) happen as the particles move.
-RunResult run_steps(const Case& c, MPI_Comm comm, int steps, const ParticleSnapshot* from = nullptr) {
+RunResult run_steps(const Case& c, MPI_Comm comm, int steps, const ParticleSnapshot* from = nullptr,
+                    double skin = SchemeOptions{}.skin) {
   SimulationSettings s;
   s.particles = 2562;
+  s.scheme.skin = skin;
   s.communicator = comm;
   s.rebalance_every = 1;
   Simulation sim(c, s);
@@ -244,6 +246,17 @@ TEST(ParallelRun, W5WithTopographyIsBitwiseTheSerialRun) {
   const RunResult parallel = run_steps(*c, MPI_COMM_WORLD, 20);
   expect_same_diagnostics(serial.diagnostics, parallel.diagnostics);
   if (world_rank() == 0) expect_same_state(serial.state, parallel.state);
+}
+
+TEST(ParallelRun, ResultsDoNotDependOnTheVerletSkin) {
+  // The argument behind rank-count independence: the pairs inside the
+  // support, in id order, are the same whenever the list was built, so lists
+  // of other skins (rebuilt at other steps, on other ranks) give the same bits.
+  const auto c = make_case("W6", {});
+  const RunResult thin = run_steps(*c, MPI_COMM_WORLD, 20, nullptr, 0.1);
+  const RunResult thick = run_steps(*c, MPI_COMM_WORLD, 20, nullptr, 0.5);
+  expect_same_diagnostics(thin.diagnostics, thick.diagnostics);
+  if (world_rank() == 0) expect_same_state(thin.state, thick.state);
 }
 
 TEST(ParallelRun, RestartedRunIsBitwiseTheUnsplitRun) {
