@@ -22,15 +22,17 @@ for n in $sizes; do
   t1=""
   for r in ${RANKS:-1 2}; do
     total=0
+    each=""
     for k in $(seq "${REPEATS:-3}"); do
       line=$(mpiexec --oversubscribe -n "$r" "$sphsw" run --case W6 --particles "$n" --days "$days" \
                --out "$work/w6_${n}_${r}_$k.nc" 2>&1 | grep 'wrote')
       t=$(echo "$line" | sed -E 's/.*steps, ([0-9.]+) s.*/\1/')
       total=$(/usr/bin/python3 -c "print($total + $t)")
+      each="$each $t"
     done
     mean=$(/usr/bin/python3 -c "print($total / ${REPEATS:-3})")
     [ -z "$t1" ] && t1=$mean
-    /usr/bin/python3 -c "t1, t, r = $t1, $mean, $r; print(f'{$n:8d} {r:6d} {t:10.2f} {t1 / t:10.2f} {100 * t1 / (r * t):10.1f}%')"
+    /usr/bin/python3 -c "t1, t, r = $t1, $mean, $r; print(f'{$n:8d} {r:6d} {t:10.2f} {t1 / t:10.2f} {100 * t1 / (r * t):10.1f}%   runs:$each s')"
   done
 done
 echo "(W6; 0.25 days up to N = 40962, 0.1 above; means of ${REPEATS:-3} runs in $work)"
