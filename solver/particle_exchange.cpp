@@ -132,11 +132,14 @@ void ParticleExchange::migrate(Particles& p, const std::vector<ParticleField>& e
   const auto all = with_particles(p, extra);
   const int width = record_width(all);
   std::vector<std::vector<double>> outgoing(ranks_);
-  std::vector<std::size_t> keep;
+  std::vector<std::size_t> keep, kept_cell;
   for (std::size_t i = 0; i < p.owned; ++i) {
-    const int dest = d.owner_of(p.position(i) / radius);
-    if (dest == rank_) keep.push_back(i);
-    else {
+    const std::size_t cell = d.cells().cell_of(p.position(i) / radius);
+    const int dest = d.owner_of_cell(cell);
+    if (dest == rank_) {
+      keep.push_back(i);
+      kept_cell.push_back(cell);
+    } else {
       pack(p, all, i, outgoing[dest]);
       ++stats_.migrated;
     }
@@ -153,7 +156,8 @@ void ParticleExchange::migrate(Particles& p, const std::vector<ParticleField>& e
   // Owned particles in curve order of their cells, for memory locality in
   // the pair loops (the results do not depend on storage order).
   std::vector<std::size_t> key(n), order(n);
-  for (std::size_t i = 0; i < n; ++i) key[i] = d.curve_position(d.cells().cell_of(p.position(i) / radius));
+  for (std::size_t i = 0; i < n; ++i)
+    key[i] = d.curve_position(i < keep.size() ? kept_cell[i] : d.cells().cell_of(p.position(i) / radius));
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b];

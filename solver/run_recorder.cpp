@@ -43,13 +43,13 @@ void RunRecorder::record_output(const Simulation& sim) {
   u_.insert(u_.end(), f.u.begin(), f.u.end());
   v_.insert(v_.end(), f.v.begin(), f.v.end());
   zeta_.insert(zeta_.end(), f.zeta.begin(), f.zeta.end());
-  Snapshot s;
-  s.id = all.id;
-  s.x = all.x; s.y = all.y; s.z = all.z;
-  s.u = all.u; s.v = all.v; s.w = all.w;
-  s.h = all.h; s.m = all.m;
-  snapshots_.push_back(std::move(s));
-  last_ = std::move(all);
+  if (!snapshots_.empty()) {
+    auto& previous = snapshots_.back();
+    for (auto* a : {&previous.ax, &previous.ay, &previous.az, &previous.zeta, &previous.balsara,
+                    &previous.velocity_gradient, &previous.volume})
+      std::vector<double>().swap(*a);
+  }
+  snapshots_.push_back(std::move(all));
 }
 
 void RunRecorder::record_diagnostics(const DiagnosticRecord& d) { diagnostics_.push_back(d); }
@@ -79,11 +79,11 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
     nc_check(nc_def_dim(gp, "particle", n, &dn), "particle dimension");
     const int vt = format::define_variable(gp, "time", NC_DOUBLE, {dt}, "s", "time since start");
     const int vid = format::define_variable(gp, "id", NC_INT64, {dt, dn}, "", "global particle id");
-    struct Col { const char* name; const char* units; const char* long_name; std::vector<double> Snapshot::*field; };
-    const Col cols[] = {{"x", "m", "Cartesian position x", &Snapshot::x}, {"y", "m", "Cartesian position y", &Snapshot::y},
-                        {"z", "m", "Cartesian position z", &Snapshot::z}, {"u", "m s-1", "Cartesian velocity x", &Snapshot::u},
-                        {"v", "m s-1", "Cartesian velocity y", &Snapshot::v}, {"w", "m s-1", "Cartesian velocity z", &Snapshot::w},
-                        {"h", "m", "summation depth", &Snapshot::h}, {"m", "m3", "fluid volume of the column (particle mass / density)", &Snapshot::m}};
+    struct Col { const char* name; const char* units; const char* long_name; std::vector<double> ParticleSnapshot::*field; };
+    const Col cols[] = {{"x", "m", "Cartesian position x", &ParticleSnapshot::x}, {"y", "m", "Cartesian position y", &ParticleSnapshot::y},
+                        {"z", "m", "Cartesian position z", &ParticleSnapshot::z}, {"u", "m s-1", "Cartesian velocity x", &ParticleSnapshot::u},
+                        {"v", "m s-1", "Cartesian velocity y", &ParticleSnapshot::v}, {"w", "m s-1", "Cartesian velocity z", &ParticleSnapshot::w},
+                        {"h", "m", "summation depth", &ParticleSnapshot::h}, {"m", "m3", "fluid volume of the column (particle mass / density)", &ParticleSnapshot::m}};
     std::vector<int> ids;
     for (const auto& c : cols) ids.push_back(format::define_variable(gp, c.name, NC_DOUBLE, {dt, dn}, c.units, c.long_name));
 
@@ -123,7 +123,7 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
       for (const auto& rec : diagnostics_) series.push_back(diags[k].get(rec));
       if (!series.empty()) nc_check(nc_put_var_double(gd, dids[k], series.data()), "writing diagnostics");
     }
-    if (!snapshots_.empty()) write_restart_group(ncid, last_);
+    if (!snapshots_.empty()) write_restart_group(ncid, snapshots_.back());
   };
   format::write_field_file(path, file);
 }

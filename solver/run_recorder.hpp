@@ -32,12 +32,9 @@ private:
   std::vector<double> times_;
   std::vector<double> h_, u_, v_, zeta_;
   bool sim_has_no_vorticity_ = false; // advection-only runs
-  struct Snapshot {
-    std::vector<std::int64_t> id;
-    std::vector<double> x, y, z, u, v, w, h, m;
-  };
-  std::vector<Snapshot> snapshots_;
-  ParticleSnapshot last_; // the last output time, whole, for the restart group
+  // Every particle at each output time, in global-id order; the last one
+  // keeps its restart quantities (the restart group), earlier ones drop them.
+  std::vector<ParticleSnapshot> snapshots_;
   bool root_ = true;
   std::vector<DiagnosticRecord> diagnostics_;
 };

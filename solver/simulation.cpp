@@ -334,8 +334,9 @@ void Simulation::step(double dt, bool want_vorticity) {
   if (rebuild) {
     redistribute();
   } else {
-    auto fields = particle_fields(p_);
-    fields.resize(6); // positions and velocities; m is constant, h is summed next
+    // Positions and velocities (m is constant, h is summed next), and the
+    // switch's lagged input.
+    std::vector<ParticleField> fields = {{&p_.x, 1}, {&p_.y, 1}, {&p_.z, 1}, {&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}};
     for (const auto& f : lagged_fields()) fields.push_back(f);
     exchange_->update_ghosts(fields);
   }

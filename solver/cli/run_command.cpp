@@ -55,7 +55,7 @@ struct RunOptions {
   std::size_t particles = 10242;
   double days = 0;
   bool days_given = false;
-  std::set<std::string> given; // scheme options set on the command line
+  std::set<std::string> given; // options set on the command line (filled before run())
   double cfl = 0.4, eta = 1.5, viscosity = 1.0, viscosity_beta = 0.0, skin = 0.3, contact = 0.0, contact_strength = 1.0;
   int diagnostics_every = 10;
   bool quiet = false;
@@ -355,22 +355,17 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
       ->each([o](const std::string&) { o->days_given = true; });
   sub->add_option("--out,-o", o->out, "Output run file (written atomically)")->required();
   sub->add_option("--output-days", o->output_days, "Comma-separated output days (default: the case's)");
-  sub->add_option("--cfl", o->cfl, "Courant number on (sqrt(g h) + |u|) and H")->capture_default_str()
-      ->each([o](const std::string&) { o->given.insert("cfl"); });
-  sub->add_option("--eta", o->eta, "Smoothing length over mean particle spacing")->capture_default_str()
-      ->each([o](const std::string&) { o->given.insert("eta"); });
+  sub->add_option("--cfl", o->cfl, "Courant number on (sqrt(g h) + |u|) and H")->capture_default_str();
+  sub->add_option("--eta", o->eta, "Smoothing length over mean particle spacing")->capture_default_str();
   sub->add_option("--kernel", o->kernel, "wendland-c2 | wendland-c4")->capture_default_str();
   sub->add_option("--gradient", o->gradient, "Pressure gradient: corrected | symmetric")->capture_default_str();
-  sub->add_option("--viscosity", o->viscosity, "Artificial viscosity alpha (0 switches it off)")->capture_default_str()
-      ->each([o](const std::string&) { o->given.insert("viscosity"); });
-  sub->add_option("--viscosity-beta", o->viscosity_beta, "Artificial viscosity beta")->capture_default_str()
-      ->each([o](const std::string&) { o->given.insert("viscosity-beta"); });
+  sub->add_option("--viscosity", o->viscosity, "Artificial viscosity alpha (0 switches it off)")->capture_default_str();
+  sub->add_option("--viscosity-beta", o->viscosity_beta, "Artificial viscosity beta")->capture_default_str();
   sub->add_option("--viscosity-switch", o->viscosity_switch, "reconstruction | balsara | none")->capture_default_str();
   sub->add_option("--contact-radius", o->contact, "Contact repulsion radius over spacing (0 switches it off)")
       ->capture_default_str();
   sub->add_option("--contact-strength", o->contact_strength, "Contact repulsion strength C")->capture_default_str();
-  sub->add_option("--skin", o->skin, "Verlet skin, fraction of the kernel support")->capture_default_str()
-      ->each([o](const std::string&) { o->given.insert("skin"); });
+  sub->add_option("--skin", o->skin, "Verlet skin, fraction of the kernel support")->capture_default_str();
   sub->add_option("--particle-set", o->point_set, "auto | icosahedral | fibonacci")->capture_default_str();
   sub->add_option("--diagnostics-every", o->diagnostics_every, "Steps between diagnostics")->capture_default_str();
   sub->add_option("--rebalance-every", o->rebalance_every,

@@ -180,8 +180,7 @@ RunResult run_steps(const Case& c, MPI_Comm comm, int steps, const ParticleSnaps
     sim.step(900.0, true);
     r.diagnostics.push_back(sim.diagnostics());
   }
-  r.state = sim.snapshot(0);
-  // Every rank needs the state for a restart: broadcast the root's.
+  r.state = sim.snapshot(0); // on rank 0; broadcast() hands it to all for a restart
   return r;
 }
 
