@@ -8,5 +8,5 @@ bash "$root/tests/build.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 status=0
 (cd "$root/build" && ctest --output-on-failure -j "$(nproc)") || status=1
-(cd "$root" && /usr/bin/python3 -m pytest -q validate/tests tests/mpi) || status=1
+(cd "$root" && /usr/bin/python3 -m pytest -q validate/tests) || status=1
 exit $status

@@ -1,4 +1,5 @@
-"""Command line: python3 -m validate {score,convergence,find-reference,campaign} ...
+"""Command line: python3 -m validate {score,convergence,find-reference,campaign,report,
+                                     bitwise} ...
 
 Exit status: 0 verdict PASS, 1 verdict FAIL (the JSON is still printed),
 2 bad input or usage (one line on stderr, nothing on stdout).
@@ -60,6 +61,8 @@ def _parser() -> argparse.ArgumentParser:
     campaign.add_parser(sub)
     from . import report
     report.add_parser(sub)
+    from . import bitwise
+    bitwise.add_parser(sub)
     return p
 
 
@@ -109,11 +112,17 @@ def _report(a) -> int:
     return report.main(a)
 
 
+def _bitwise(a) -> int:
+    from . import bitwise
+    return bitwise.main(a)
+
+
 def main(argv=None) -> int:
     a = _parser().parse_args(argv)
     try:
         return {"score": _score, "convergence": _convergence, "find-reference": _find,
-                "campaign": campaign.main, "report": _report}[a.command](a)
+                "campaign": campaign.main, "report": _report,
+                "bitwise": _bitwise}[a.command](a)
     except ValidationError as e:
         print(f"validate: {e}", file=sys.stderr)
         return EXIT_INPUT

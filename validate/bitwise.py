@@ -1,8 +1,7 @@
-#!/usr/bin/python3
-"""Compare two sphsw run files (netCDF-4) bitwise in their values.
+"""Bitwise comparison of two sphsw run files' values.
 
-    compare_run_files.py A.nc B.nc [--skip-variable GROUP/NAME ...]
-                         [--times-of-b] [--ignore-attributes]
+    python3 -m validate bitwise A.nc B.nc [--skip-variable GROUP/NAME ...]
+                                [--times-of-b] [--ignore-attributes]
 
 Every variable of the root group and of every subgroup (recursively:
 particles, diagnostics, restart, ...) must exist in both files with the same
@@ -13,7 +12,7 @@ from 0.0.
 
 --skip-variable GROUP/NAME leaves one variable out (repeatable; a root
 variable is NAME or /NAME), e.g. diagnostics/wall_seconds, which is a
-timing and not a value.
+timing and not a value (TIMERS: what `validate compare` leaves out).
 
 --times-of-b compares only the time levels of A that are also in B (a
 restart test: B covers a later subset of A's times). A variable whose first
@@ -29,38 +28,34 @@ information, unless --ignore-attributes.
 Output: one line per variable, "same" or "DIFFERENT (...)", then a summary.
 Exit status: 0 every compared variable equal, 1 some differ, 2 bad input
 (missing file, not netCDF; one line on stderr).
+
+`compare_files` is the same comparison for callers (validate compare's
+class `identical`).
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+import netCDF4
 
-try:
-    import netCDF4
-except ImportError:  # pragma: no cover
-    print("compare_run_files.py: needs the netCDF4 Python module", file=sys.stderr)
-    sys.exit(2)
+from .errors import ValidationError
 
 EXIT_SAME, EXIT_DIFFERENT, EXIT_INPUT = 0, 1, 2
 TIME_DIMS = ("time", "step")
-
-
-class BadInput(Exception):
-    pass
+# Variables that hold timings, not values: the solver's wall-clock column.
+TIMERS = ("diagnostics/wall_seconds",)
 
 
 def open_dataset(path: str) -> netCDF4.Dataset:
     try:
         d = netCDF4.Dataset(path, "r")
     except FileNotFoundError:
-        raise BadInput(f"{path}: no such file")
+        raise ValidationError(f"{path}: no such file")
     except (OSError, RuntimeError, ValueError) as e:
-        msg = " ".join(str(e).split())
-        raise BadInput(f"{path}: not a readable netCDF file ({msg})")
+        raise ValidationError(f"{path}: not a readable netCDF file ({e})")
     # Raw values everywhere (these calls recurse into subgroups).
     d.set_auto_maskandscale(False)
     d.set_always_mask(False)
@@ -255,82 +250,101 @@ def attribute_differences(where: str, oa, ob) -> list[str]:
     return out
 
 
-def run(path_a: str, path_b: str, skip: set[str], times_of_b: bool, ignore_attributes: bool,
-        out=sys.stdout) -> int:
-    da = open_dataset(path_a)
+@dataclass
+class Comparison:
+    """Per variable (path, "same ..." or "DIFFERENT (...)"), in file order."""
+    lines: list[tuple[str, str]] = field(default_factory=list)
+    info: list[str] = field(default_factory=list)       # attributes that differ
+    unmatched_skips: list[str] = field(default_factory=list)
+    same: int = 0
+    different: int = 0
+    skipped: int = 0
+
+    @property
+    def equal(self) -> bool:
+        return self.different == 0
+
+    def differences(self) -> list[str]:
+        return [f"{p}: {what}" for p, what in self.lines if what.startswith("DIFFERENT")]
+
+    def print(self, out=sys.stdout) -> None:
+        width = max((len(p) for p, _ in self.lines), default=0)
+        for p, what in self.lines:
+            print(f"{p:<{width}}  {what}", file=out)
+        for s in self.unmatched_skips:
+            print(f"note: --skip-variable {s} matches no variable", file=out)
+        if self.info:
+            print("attributes (not compared):", file=out)
+            for line in self.info:
+                print(f"  {line}", file=out)
+        verdict = "all equal" if self.equal else "DIFFERENT"
+        print(f"summary: {self.same + self.different} variables compared, {self.same} same, "
+              f"{self.different} different, {self.skipped} skipped: {verdict}", file=out)
+
+
+def compare_files(path_a, path_b, skip=TIMERS, times_of_b: bool = False,
+                  attributes: bool = True) -> Comparison:
+    """Compare two run files' values; a ValidationError if either cannot be read."""
+    da = open_dataset(str(path_a))
     try:
-        db = open_dataset(path_b)
-    except BadInput:
+        db = open_dataset(str(path_b))
+    except ValidationError:
         da.close()
         raise
     try:
-        return compare_datasets(da, db, skip, times_of_b, ignore_attributes, out)
+        return compare_datasets(da, db, {normalise_skip(s) for s in skip}, times_of_b, attributes)
     finally:
         da.close()
         db.close()
 
 
-def compare_datasets(da, db, skip, times_of_b, ignore_attributes, out) -> int:
+def compare_datasets(da, db, skip: set[str], times_of_b: bool, attributes: bool) -> Comparison:
     ga, gb = walk(da), walk(db)
     comparer = Comparer(times_of_b)
-    n_same = n_diff = n_skip = 0
-    info: list[str] = []
+    c = Comparison()
     known = {var_path(p, n) for gs in (ga, gb) for p, g in gs.items() for n in g.variables}
-    lines: list[tuple[str, str]] = []
     group_paths = list(ga) + [p for p in gb if p not in ga]
     for gpath in group_paths:
         label = gpath or "/"
         if gpath not in gb or gpath not in ga:
             side = "A" if gpath in ga else "B"
             g = ga.get(gpath) or gb.get(gpath)
-            lines.append((f"group {label}", f"DIFFERENT (group only in {side}, "
-                                             f"{len(g.variables)} variables)"))
-            n_diff += 1
+            c.lines.append((f"group {label}", f"DIFFERENT (group only in {side}, "
+                                              f"{len(g.variables)} variables)"))
+            c.different += 1
             continue
         a, b = ga[gpath], gb[gpath]
-        if not ignore_attributes:
-            info += attribute_differences(label, a, b)
+        if attributes:
+            c.info += attribute_differences(label, a, b)
         names = list(a.variables) + [k for k in b.variables if k not in a.variables]
         for name in names:
             path = var_path(gpath, name)
             if path in skip:
-                lines.append((path, "skipped"))
-                n_skip += 1
+                c.lines.append((path, "skipped"))
+                c.skipped += 1
                 continue
             if name not in b.variables or name not in a.variables:
                 side = "A" if name in a.variables else "B"
-                lines.append((path, f"DIFFERENT (only in {side})"))
-                n_diff += 1
+                c.lines.append((path, f"DIFFERENT (only in {side})"))
+                c.different += 1
                 continue
             va, vb = a.variables[name], b.variables[name]
             equal, what = comparer.compare(va, vb)
             if equal:
-                lines.append((path, what))
-                n_same += 1
+                c.lines.append((path, what))
+                c.same += 1
             else:
-                lines.append((path, f"DIFFERENT ({what})"))
-                n_diff += 1
-            if not ignore_attributes:
-                info += attribute_differences(path, va, vb)
-    width = max((len(p) for p, _ in lines), default=0)
-    for p, what in lines:
-        print(f"{p:<{width}}  {what}", file=out)
-    for s in sorted(skip - known):
-        print(f"note: --skip-variable {s} matches no variable", file=out)
-    if info:
-        print("attributes (not compared):", file=out)
-        for line in info:
-            print(f"  {line}", file=out)
-    total = n_same + n_diff
-    verdict = "all equal" if n_diff == 0 else "DIFFERENT"
-    print(f"summary: {total} variables compared, {n_same} same, {n_diff} different, "
-          f"{n_skip} skipped: {verdict}", file=out)
-    return EXIT_SAME if n_diff == 0 else EXIT_DIFFERENT
+                c.lines.append((path, f"DIFFERENT ({what})"))
+                c.different += 1
+            if attributes:
+                c.info += attribute_differences(path, va, vb)
+    c.unmatched_skips = sorted(skip - known)
+    return c
 
 
-def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="compare_run_files.py",
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "bitwise", help="compare two run files bitwise in their values",
         description="Compare two netCDF-4 run files bitwise in their values (every variable "
                     "of every group); attributes are not compared.",
         epilog="Exit status: 0 all equal, 1 some variable differs, 2 bad input.")
@@ -343,18 +357,9 @@ def parser() -> argparse.ArgumentParser:
                         "time levels of B, which must all be in A")
     p.add_argument("--ignore-attributes", action="store_true",
                    help="do not print the attributes that differ")
-    return p
 
 
-def main(argv=None) -> int:
-    a = parser().parse_args(argv)
-    try:
-        return run(a.a, a.b, {normalise_skip(s) for s in a.skip_variable}, a.times_of_b,
-                   a.ignore_attributes)
-    except BadInput as e:
-        print(f"compare_run_files.py: {e}", file=sys.stderr)
-        return EXIT_INPUT
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+def main(a) -> int:
+    c = compare_files(a.a, a.b, a.skip_variable, a.times_of_b, not a.ignore_attributes)
+    c.print()
+    return EXIT_SAME if c.equal else EXIT_DIFFERENT

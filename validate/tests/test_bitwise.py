@@ -1,7 +1,6 @@
-"""compare_run_files.py on small netCDF-4 files made here: root variables, a
-'particles' group along 'time' and a 'diagnostics' group along 'step'.
-
-Run from the project root: /usr/bin/python3 -m pytest tests/mpi -q
+"""`python3 -m validate bitwise` (validate/bitwise.py) on small netCDF-4
+files made here: root variables, a 'particles' group along 'time' and a
+'diagnostics' group along 'step'.
 """
 
 from __future__ import annotations
@@ -15,7 +14,7 @@ import pytest
 
 netCDF4 = pytest.importorskip("netCDF4")
 
-TOOL = Path(__file__).resolve().parent / "compare_run_files.py"
+ROOT = Path(__file__).resolve().parents[2]
 STEPS_PER_DAY = 4
 
 
@@ -72,8 +71,8 @@ def flip_bit(group: str, name: str, index):
 
 
 def compare(a, b, *args):
-    p = subprocess.run([sys.executable, str(TOOL), str(a), str(b), *args],
-                       capture_output=True, text=True, timeout=60)
+    p = subprocess.run([sys.executable, "-m", "validate", "bitwise", str(a), str(b), *args],
+                       capture_output=True, text=True, timeout=60, cwd=ROOT)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -191,3 +190,15 @@ def test_bad_input(tmp_path):
     text.write_text("not netCDF\n")
     rc, out, err = compare(text, a)
     assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+def test_compare_files_api(tmp_path):
+    """What validate compare calls: the timers are left out by default."""
+    from validate import bitwise
+    a, b = make(tmp_path / "a.nc"), make(tmp_path / "b.nc")
+    assert bitwise.compare_files(a, b).equal
+    c = bitwise.compare_files(a, b, skip=())
+    assert not c.equal and c.differences() and "diagnostics/wall_seconds" in c.differences()[0]
+    d = make(tmp_path / "d.nc", tweak=flip_bit("particles", "x", (0, 0)))
+    c = bitwise.compare_files(a, d)
+    assert not c.equal and [x.split(":")[0] for x in c.differences()] == ["particles/x"]
