@@ -1,5 +1,5 @@
 """Command line: python3 -m validate {score,convergence,find-reference,campaign,report,
-                                     bitwise} ...
+                                     compare,bitwise} ...
 
 Exit status: 0 verdict PASS, 1 verdict FAIL (the JSON is still printed),
 2 bad input or usage (one line on stderr, nothing on stdout).
@@ -61,7 +61,8 @@ def _parser() -> argparse.ArgumentParser:
     campaign.add_parser(sub)
     from . import report
     report.add_parser(sub)
-    from . import bitwise
+    from . import bitwise, compare
+    compare.add_parser(sub)
     bitwise.add_parser(sub)
     return p
 
@@ -112,6 +113,11 @@ def _report(a) -> int:
     return report.main(a)
 
 
+def _compare(a) -> int:
+    from . import compare
+    return compare.main(a)
+
+
 def _bitwise(a) -> int:
     from . import bitwise
     return bitwise.main(a)
@@ -121,7 +127,7 @@ def main(argv=None) -> int:
     a = _parser().parse_args(argv)
     try:
         return {"score": _score, "convergence": _convergence, "find-reference": _find,
-                "campaign": campaign.main, "report": _report,
+                "campaign": campaign.main, "report": _report, "compare": _compare,
                 "bitwise": _bitwise}[a.command](a)
     except ValidationError as e:
         print(f"validate: {e}", file=sys.stderr)
