@@ -14,7 +14,8 @@ rule that applies wins:
                 (no verdict: status ERROR or NOREF)
     regressed   the status got worse (PASS/XPASS -> FAIL/XFAIL), or, with
                 the same status, some error norm or drift got worse beyond
-                the round-off tolerance
+                the round-off tolerance (also when others got better: a
+                mixed run is `regressed` both ways, with a note, for a look)
     improved    the status got better, or some error norm or drift got
                 better beyond the tolerance and none worse
     roundoff    every error norm and drift within the tolerance
@@ -275,6 +276,8 @@ def classify(b: dict | None, h: dict | None, tol: Tolerance, same_files=None) ->
         rc.notes.append(f"status {sb} -> {sh}")
     elif worse:
         rc.cls = "regressed"
+        if better:
+            rc.notes.append(f"mixed: {len(worse)} metric values worse, {len(better)} better")
     elif better:
         rc.cls = "improved"
     else:

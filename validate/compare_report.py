@@ -140,8 +140,22 @@ def status_text(r: dict) -> str:
 
 
 def change_text(c: dict) -> str:
+    """'l2_h day 5 x0.187 ▼': head/base, ▼ smaller (better), ▲ larger (worse)."""
     day = "" if c["day"] is None else f" day {c['day']:g}"
-    return f"{c['metric']}{day} {100 * c['relative_change']:+.3g}%"
+    ratio = "" if c["ratio"] is None else f" x{c['ratio']:.3g}"
+    arrow = {"better": " ▼", "worse": " ▲"}.get(c["direction"], "")
+    return f"{c['metric']}{day}{ratio}{arrow}"
+
+
+def roundoff_text(c: dict) -> str:
+    day = "" if c["day"] is None else f" day {c['day']:g}"
+    return f"max rel. change {abs(c['relative_change']):.1e} ({c['metric']}{day})"
+
+
+def ordered(changes: list[dict]) -> list[dict]:
+    """Worse first; then l2(h), the headline error; then by relative size."""
+    return sorted(changes, key=lambda c: (c["direction"] != "worse", c["metric"] != "l2_h",
+                                          -abs(c["relative_change"])))
 
 
 def speed_text(r: dict) -> str:
@@ -176,12 +190,10 @@ def speed_summary(res: dict) -> str:
 
 def largest_text(r: dict) -> str:
     if r["changes"]:
-        worst = sorted(r["changes"], key=lambda c: (c["direction"] != "worse",
-                                                    -abs(c["relative_change"])))
-        t = change_text(worst[0])
-        return t + (f" (+{len(worst) - 1} more)" if len(worst) > 1 else "")
+        ch = ordered(r["changes"])
+        return change_text(ch[0]) + (f" (+{len(ch) - 1} more)" if len(ch) > 1 else "")
     if r["largest_change"] and r["class"] == "roundoff":
-        return "max " + change_text(r["largest_change"])
+        return roundoff_text(r["largest_change"])
     return ""
 
 
@@ -228,8 +240,7 @@ def changed_rows(r: dict, limit: int = 4) -> list[tuple[str, str, str, str]]:
     if r["class"] == "failed":
         return []
     out = []
-    ch = sorted(r["changes"], key=lambda c: (c["direction"] != "worse",
-                                             -abs(c["relative_change"])))
+    ch = ordered(r["changes"])
     for c in ch[:limit]:
         day = "" if c["day"] is None else f" (day {c['day']:g})"
         out.append((f"{c['metric']}{day} {'▲' if c['direction'] == 'worse' else '▼'}",
@@ -272,7 +283,7 @@ def markdown(res: dict) -> str:
         lc = big["largest_change"]
         out += ["", f"{len(roundoff)} run(s) differ in their bits but every metric is within "
                     f"the round-off tolerance" + (f" (largest: {run_label(big)}, "
-                                                  f"{change_text(lc)})" if lc else "") + "."]
+                                                  f"{roundoff_text(lc)})" if lc else "") + "."]
     ident = o["counts"].get("identical", 0)
     if ident:
         out += ["", f"{ident} run(s) bitwise identical."]
@@ -457,7 +468,7 @@ def write_report(folder: Path, res: dict) -> None:
         p.append("<p>No run improved or regressed.</p>")
     p.append("<h2>Commits, ruler, machine</h2><table>")
     for k, v in provenance(res):
-        p.append(f"<tr><th class=l>{x(k)}</th><td class=l>{x(str(v).strip('`'))}</td></tr>")
+        p.append(f"<tr><th class=l>{x(k)}</th><td class=l>{x(str(v).replace('`', ''))}</td></tr>")
     p.append("</table></body></html>\n")
     md = markdown(res)
     if ov or figs:

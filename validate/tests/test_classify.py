@@ -88,6 +88,10 @@ def test_any_metric_worse_is_a_regression_even_if_others_improve():
     rc = one(row(l2=1e-3, energy=-1e-6), row(l2=5e-4, energy=-3e-6), same=False)
     assert rc.cls == "regressed"
     assert {c.direction for c in rc.changes} == {"better", "worse"}
+    assert any(n.startswith("mixed:") for n in rc.notes)
+    # and the other way round too: a mixed change is looked at either way
+    assert one(row(l2=5e-4, energy=-3e-6), row(l2=1e-3, energy=-1e-6), same=False).cls == \
+        "regressed"
 
 
 def test_status_changes():
