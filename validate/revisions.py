@@ -80,16 +80,19 @@ def relevant_changes(tree: Path) -> list[str]:
 def tree_state(tree: Path) -> tuple[str, bool]:
     """(<commit12> or <commit12>-dirty-<hash8>, dirty) of a working tree: the digest
     covers the diff of tracked files against HEAD and the untracked files that are
-    not ignored, names and contents."""
+    not ignored, names and contents, except those that do not matter (IRRELEVANT:
+    a tree whose only changes are there is its commit)."""
     commit = head_commit(tree)
-    diff = subprocess.run(["git", "-C", str(tree), "diff", "HEAD", "--binary"],
+    diff = subprocess.run(["git", "-C", str(tree), "diff", "HEAD", "--binary", "--", ".",
+                           ":(exclude,glob)**/*.md", ":(exclude)docs", ":(exclude)reports"],
                           capture_output=True).stdout
     untracked = subprocess.run(["git", "-C", str(tree), "ls-files", "--others",
                                 "--exclude-standard", "-z"], capture_output=True).stdout
-    if not diff and not untracked:
+    names = sorted(n for n in untracked.decode().split("\0") if n and not IRRELEVANT.search(n))
+    if not diff and not names:
         return commit[:12], False
     h = hashlib.sha256(diff)
-    for name in sorted(n for n in untracked.decode().split("\0") if n):
+    for name in names:
         h.update(b"\0" + name.encode() + b"\0")
         with contextlib.suppress(OSError):
             h.update((tree / name).read_bytes())

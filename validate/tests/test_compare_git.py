@@ -167,7 +167,7 @@ def compare(repo, *args, env=None):
 
 
 def run_json(repo, *args):
-    out = repo / "c.json"
+    out = repo.parent / "c.json"      # outside: an untracked file would make '.' dirty
     rc, stdout, err = compare(repo, *args, "--json", str(out))
     assert rc != 2, stdout + err
     return rc, json.loads(out.read_text()), stdout
@@ -249,6 +249,9 @@ def test_working_tree_and_dirty_checks(repo):
         sh(r, "git", "add", "NOTES.md")
         rc, res, _ = run_json(r, revs["v1"], "HEAD")
         assert rc == 0 and res["runs"][0]["class"] == "improved"
+        rc, res, _ = run_json(r, revs["v1"], ".")       # the same: its commit
+        assert rc == 0 and res["head"]["kind"] == "revision"
+        assert res["head"]["state"] == revs["better"][:12]
     finally:
         sh(r, "git", "reset", "-q", "--hard")
         sh(r, "git", "clean", "-qfd", "-e", "build")
