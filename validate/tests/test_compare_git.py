@@ -194,6 +194,18 @@ def test_improved_then_nothing_is_rerun(repo):
     assert res["timing"]["runs_made"] == {"base": 0, "head": 0}
 
 
+def test_repeat_gives_a_noise_band_and_is_kept(repo):
+    r, revs = repo
+    rc, res, _ = run_json(r, revs["v1"], revs["better"], "--repeat", "2")
+    speed = res["runs"][0]["speed"]
+    assert rc == 0 and len(speed["base"]) == 2 and len(speed["head"]) == 2
+    assert speed["band"] is not None and speed["flag"] is None   # the fake's timings are equal
+    assert res["timing"]["runs_made"] == {"base": 0, "head": 0}   # the first repeat: reused
+    assert len(res["base"]["repeats"]) == 1
+    rc, res, _ = run_json(r, revs["v1"], revs["better"], "--repeat", "2")
+    assert json.loads(Path(res["base"]["repeats"][0]).read_text())["runs"][0]["reused"]
+
+
 def test_reverse_is_a_regression(repo):
     r, revs = repo
     rc, res, out = run_json(r, revs["better"], revs["v1"])
