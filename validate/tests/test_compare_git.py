@@ -156,6 +156,10 @@ def repo(tmp_path_factory):
         'OPTIONS = []', 'OPTIONS = ["--new-option"]')
     revs["option"] = commit(r, "solver option, used by the catalog", new_option,
                             CASE + "[solver]\nnew_option = 2\n")
+    (r / "CMakeLists.txt").write_text(CMAKE.replace("project(fake NONE)", "project(fake NONE"))
+    revs["broken"] = commit(r, "a CMakeLists that does not configure")
+    (r / "CMakeLists.txt").write_text(CMAKE)
+    revs["fixed"] = commit(r, "fixed again")
     return r, revs
 
 
@@ -230,6 +234,15 @@ def test_option_base_lacks_is_failed(repo):
     assert any("--new-option" in n for n in run["notes"]), run["notes"]
 
 
+def test_a_side_that_does_not_build_fails_every_run(repo):
+    r, revs = repo
+    rc, res, out = run_json(r, revs["better"], revs["broken"])
+    [run] = res["runs"]
+    assert rc == 1 and run["class"] == "failed"
+    assert res["head"]["error"].startswith(f"build of {revs['broken'][:12]} failed")
+    assert any(n.startswith("HEAD: build of") for n in run["notes"])
+
+
 def test_stored_baseline_against_a_revision(repo):
     r, revs = repo
     rc, res, _ = run_json(r, revs["v1"], revs["better"])
@@ -267,7 +280,7 @@ def test_working_tree_and_dirty_checks(repo):
     finally:
         sh(r, "git", "reset", "-q", "--hard")
         sh(r, "git", "clean", "-qfd", "-e", "build")
-        sh(r, "git", "checkout", "-q", revs["option"])
+        sh(r, "git", "checkout", "-q", revs["fixed"])
 
 
 def test_bad_input(repo):
