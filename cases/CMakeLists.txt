@@ -7,7 +7,8 @@ find_package(tomlplusplus REQUIRED)
 file(GLOB case_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB case_catalog CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.toml)
 add_library(sphsw_case_files STATIC ${case_sources})
-target_include_directories(sphsw_case_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Headers are included with their folder from the project root ("cases/case.hpp").
+target_include_directories(sphsw_case_files PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sphsw_case_files PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
 include(GNUInstallDirs)
 target_compile_definitions(sphsw_case_files PRIVATE

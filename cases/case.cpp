@@ -1,4 +1,4 @@
-#include "case.hpp"
+#include "cases/case.hpp"
 
 #include <cmath>
 #include <limits>

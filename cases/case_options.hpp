@@ -1,7 +1,7 @@
 // Checks shared by the case factories.
 #pragma once
 
-#include "case.hpp"
+#include "cases/case.hpp"
 
 #include <numbers>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "catalog.hpp"
+#include "cases/catalog.hpp"
 
 // toml++ 3.3 (Debian 12) installs toml++/toml.h; later releases toml++/toml.hpp.
 #if __has_include(<toml++/toml.hpp>)

@@ -6,7 +6,7 @@
 // tests/cases/test_catalog.cpp checks that both agree.
 #pragma once
 
-#include "case.hpp"
+#include "cases/case.hpp"
 
 #include <cstddef>
 #include <map>

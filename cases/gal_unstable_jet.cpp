@@ -1,9 +1,9 @@
 // GAL: barotropically unstable mid-latitude jet
 // (Galewsky, Scott & Polvani 2004, Tellus A 56, 429-440, sec. 3).
-#include "case_options.hpp"
-#include "gauss_legendre.hpp"
-#include "registry.hpp"
-#include "sphere_coordinates.hpp"
+#include "cases/case_options.hpp"
+#include "cases/gauss_legendre.hpp"
+#include "cases/registry.hpp"
+#include "cases/sphere_coordinates.hpp"
 
 #include <array>
 #include <cmath>

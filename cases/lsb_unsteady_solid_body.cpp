@@ -6,9 +6,9 @@
 // turns backwards, c(t) = (c . b1(t), c . b2(t), c . b3). The topography
 // hs = (Omega z)^2 / (2 g) cancels the centrifugal part of the balance, so
 // the depth is h = (k1 - (v0 c(t) . n + Omega z)^2 / 2) / g.
-#include "case_options.hpp"
-#include "registry.hpp"
-#include "sphere_coordinates.hpp"
+#include "cases/case_options.hpp"
+#include "cases/registry.hpp"
+#include "cases/sphere_coordinates.hpp"
 
 #include <cmath>
 #include <numbers>

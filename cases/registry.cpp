@@ -1,4 +1,4 @@
-#include "registry.hpp"
+#include "cases/registry.hpp"
 
 #include <algorithm>
 #include <cctype>

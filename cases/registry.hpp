@@ -3,7 +3,7 @@
 // builds cases/*.cpp as an object library, which keeps the registrars).
 #pragma once
 
-#include "case.hpp"
+#include "cases/case.hpp"
 
 #include <functional>
 #include <memory>

@@ -1,7 +1,7 @@
 // Longitude, latitude and the local unit vectors of spec/cases.md.
 #pragma once
 
-#include "case.hpp"
+#include "cases/case.hpp"
 
 #include <algorithm>
 #include <cmath>

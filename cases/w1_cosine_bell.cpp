@@ -5,9 +5,9 @@
 // tracer h is carried by the particles, and no SPH forces are computed. The
 // exact solution is the initial bell turned rigidly about k(alpha) by the
 // angle (u0 / a) t: one revolution in 12 days.
-#include "case_options.hpp"
-#include "registry.hpp"
-#include "sphere_coordinates.hpp"
+#include "cases/case_options.hpp"
+#include "cases/registry.hpp"
+#include "cases/sphere_coordinates.hpp"
 
 #include <cmath>
 #include <numbers>

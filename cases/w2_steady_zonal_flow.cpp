@@ -1,8 +1,8 @@
 // W2: global steady state nonlinear zonal geostrophic flow
 // (Williamson et al. 1992, section 3, case 2).
-#include "case_options.hpp"
-#include "registry.hpp"
-#include "sphere_coordinates.hpp"
+#include "cases/case_options.hpp"
+#include "cases/registry.hpp"
+#include "cases/sphere_coordinates.hpp"
 
 #include <numbers>
 

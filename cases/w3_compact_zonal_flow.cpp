@@ -9,10 +9,10 @@
 // alpha. The integral is tabulated by composite 10-point Gauss-Legendre over
 // the support (the integrand is smooth and vanishes with all its derivatives
 // at both ends), accurate to round-off.
-#include "case_options.hpp"
-#include "gauss_legendre.hpp"
-#include "registry.hpp"
-#include "sphere_coordinates.hpp"
+#include "cases/case_options.hpp"
+#include "cases/gauss_legendre.hpp"
+#include "cases/registry.hpp"
+#include "cases/sphere_coordinates.hpp"
 
 #include <array>
 #include <cmath>

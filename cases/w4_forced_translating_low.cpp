@@ -3,7 +3,7 @@
 // case needs its forcing terms in the momentum and continuity equations,
 // which are to be added only together with a residual test. The reason is
 // the same text as reference.reason in w4.toml (a test checks it).
-#include "registry.hpp"
+#include "cases/registry.hpp"
 
 namespace sphsw {
 namespace {

@@ -1,8 +1,8 @@
 // W5: zonal flow over an isolated mountain
 // (Williamson et al. 1992, section 3, case 5).
-#include "case_options.hpp"
-#include "registry.hpp"
-#include "sphere_coordinates.hpp"
+#include "cases/case_options.hpp"
+#include "cases/registry.hpp"
+#include "cases/sphere_coordinates.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -1,8 +1,8 @@
 // W6: Rossby-Haurwitz wave of wavenumber 4
 // (Williamson et al. 1992, section 3, case 6).
-#include "case_options.hpp"
-#include "registry.hpp"
-#include "sphere_coordinates.hpp"
+#include "cases/case_options.hpp"
+#include "cases/registry.hpp"
+#include "cases/sphere_coordinates.hpp"
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
 // W7: analysed 500 hPa flow (Williamson et al. 1992, section 3, case 7).
 // Listed as unavailable, with its reason, so that every listing and report
 // shows its row; the text is reference.reason in w7.toml (a test checks it).
-#include "registry.hpp"
+#include "cases/registry.hpp"
 
 namespace sphsw {
 namespace {

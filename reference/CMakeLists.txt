@@ -5,7 +5,7 @@ add_library(sphsw_format STATIC
   format/field_file.cpp
   format/provenance.cpp)
 add_dependencies(sphsw_format build_info)
-target_include_directories(sphsw_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/format PRIVATE ${SPHSW_GENERATED})
+target_include_directories(sphsw_format PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${SPHSW_GENERATED})
 target_link_libraries(sphsw_format PUBLIC Eigen3::Eigen PkgConfig::NETCDF MPI::MPI_C)
 
 # The spectral transform reference model (issue 5).

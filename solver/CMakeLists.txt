@@ -17,7 +17,7 @@ add_library(sphsw_solver STATIC
   run_recorder.cpp
   restart_file.cpp
   run_driver.cpp)
-target_include_directories(sphsw_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sphsw_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sphsw_solver PUBLIC sphsw_cases sphsw_format Eigen3::Eigen MPI::MPI_C)
 
 add_executable(sphsw cli/main.cpp cli/run_command.cpp cli/reference_command.cpp cli/cases_command.cpp)

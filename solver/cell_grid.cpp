@@ -1,4 +1,4 @@
-#include "cell_grid.hpp"
+#include "solver/cell_grid.hpp"
 
 #include <stdexcept>
 

@@ -1,6 +1,6 @@
-#include "diagnostics.hpp"
+#include "solver/diagnostics.hpp"
 
-#include "reproducible_sum.hpp"
+#include "solver/reproducible_sum.hpp"
 
 #include <algorithm>
 #include <limits>

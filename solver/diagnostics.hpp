@@ -2,7 +2,7 @@
 // (spec/formats.md, group "diagnostics").
 #pragma once
 
-#include "particles.hpp"
+#include "solver/particles.hpp"
 
 #include <mpi.h>
 

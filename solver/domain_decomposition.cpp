@@ -1,4 +1,4 @@
-#include "domain_decomposition.hpp"
+#include "solver/domain_decomposition.hpp"
 
 #include <algorithm>
 #include <numeric>

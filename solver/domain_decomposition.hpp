@@ -12,7 +12,7 @@
 // counts, with integer arithmetic only, so no rank has to be told it.
 #pragma once
 
-#include "cell_grid.hpp"
+#include "solver/cell_grid.hpp"
 
 #include <cstdint>
 #include <vector>

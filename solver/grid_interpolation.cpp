@@ -1,6 +1,6 @@
-#include "grid_interpolation.hpp"
+#include "solver/grid_interpolation.hpp"
 
-#include "neighbour_grid.hpp"
+#include "solver/neighbour_grid.hpp"
 
 #include <cmath>
 #include <limits>

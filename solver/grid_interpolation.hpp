@@ -5,9 +5,9 @@
 // 3-vectors and then split into the local east and north components.
 #pragma once
 
-#include "kernel.hpp"
-#include "lat_lon_grid.hpp"
-#include "particles.hpp"
+#include "solver/kernel.hpp"
+#include "reference/format/lat_lon_grid.hpp"
+#include "solver/particles.hpp"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "kernel.hpp"
+#include "solver/kernel.hpp"
 
 #include <Eigen/Core>
 #include <numbers>

@@ -1,6 +1,6 @@
-#include "mass_fit.hpp"
+#include "solver/mass_fit.hpp"
 
-#include "pair_interactions.hpp"
+#include "solver/pair_interactions.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>

@@ -4,9 +4,9 @@
 // that the dynamics never remove; the fit removes it at t = 0.
 #pragma once
 
-#include "kernel.hpp"
-#include "neighbour_list.hpp"
-#include "particles.hpp"
+#include "solver/kernel.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/particles.hpp"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "neighbour_grid.hpp"
+#include "solver/neighbour_grid.hpp"
 
 namespace sphsw {
 

@@ -3,7 +3,7 @@
 // tests the candidates on the exact central angle.
 #pragma once
 
-#include "cell_grid.hpp"
+#include "solver/cell_grid.hpp"
 
 #include <cstdint>
 

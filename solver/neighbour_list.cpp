@@ -1,6 +1,6 @@
-#include "neighbour_list.hpp"
+#include "solver/neighbour_list.hpp"
 
-#include "neighbour_grid.hpp"
+#include "solver/neighbour_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 // the domain decomposition).
 #pragma once
 
-#include "particles.hpp"
+#include "solver/particles.hpp"
 
 #include <cstdint>
 #include <vector>

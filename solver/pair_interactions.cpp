@@ -1,6 +1,6 @@
-#include "pair_interactions.hpp"
+#include "solver/pair_interactions.hpp"
 
-#include "geometry.hpp"
+#include "solver/geometry.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

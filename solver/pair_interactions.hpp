@@ -8,10 +8,10 @@
 // The depth pass caches c_ij and q_ij per pair; later passes reuse them.
 #pragma once
 
-#include "kernel.hpp"
-#include "neighbour_list.hpp"
-#include "particles.hpp"
-#include "sph_scheme.hpp"
+#include "solver/kernel.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/particles.hpp"
+#include "solver/sph_scheme.hpp"
 
 #include <Eigen/SparseCore>
 #include <vector>

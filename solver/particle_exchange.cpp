@@ -1,4 +1,4 @@
-#include "particle_exchange.hpp"
+#include "solver/particle_exchange.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -9,8 +9,8 @@
 // lat-lon bounding box).
 #pragma once
 
-#include "domain_decomposition.hpp"
-#include "particles.hpp"
+#include "solver/domain_decomposition.hpp"
+#include "solver/particles.hpp"
 
 #include <mpi.h>
 

@@ -1,6 +1,6 @@
-#include "particle_set.hpp"
+#include "solver/particle_set.hpp"
 
-#include "neighbour_grid.hpp"
+#include "solver/neighbour_grid.hpp"
 
 #include <array>
 #include <cmath>

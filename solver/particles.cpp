@@ -1,4 +1,4 @@
-#include "particles.hpp"
+#include "solver/particles.hpp"
 
 namespace sphsw {
 

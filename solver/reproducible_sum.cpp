@@ -1,4 +1,4 @@
-#include "reproducible_sum.hpp"
+#include "solver/reproducible_sum.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "restart_file.hpp"
+#include "solver/restart_file.hpp"
 
 #include <netcdf.h>
 

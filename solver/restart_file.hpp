@@ -4,8 +4,8 @@
 // vorticity, the inputs of the viscosity switch, the step count).
 #pragma once
 
-#include "field_file.hpp"
-#include "particle_snapshot.hpp"
+#include "reference/format/field_file.hpp"
+#include "solver/particle_snapshot.hpp"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "run_driver.hpp"
+#include "solver/run_driver.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -3,8 +3,8 @@
 // diagnostics every few steps; progress on the terminal.
 #pragma once
 
-#include "run_recorder.hpp"
-#include "simulation.hpp"
+#include "solver/run_recorder.hpp"
+#include "solver/simulation.hpp"
 
 #include <functional>
 #include <vector>

@@ -1,7 +1,7 @@
-#include "run_recorder.hpp"
+#include "solver/run_recorder.hpp"
 
-#include "grid_interpolation.hpp"
-#include "restart_file.hpp"
+#include "solver/grid_interpolation.hpp"
+#include "solver/restart_file.hpp"
 
 #include <netcdf.h>
 

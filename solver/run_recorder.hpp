@@ -3,9 +3,9 @@
 // (spec/formats.md: field file plus groups "particles" and "diagnostics").
 #pragma once
 
-#include "diagnostics.hpp"
-#include "field_file.hpp"
-#include "simulation.hpp"
+#include "solver/diagnostics.hpp"
+#include "reference/format/field_file.hpp"
+#include "solver/simulation.hpp"
 
 #include <string>
 #include <vector>

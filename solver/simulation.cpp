@@ -1,7 +1,7 @@
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
-#include "geometry.hpp"
-#include "neighbour_grid.hpp"
+#include "solver/geometry.hpp"
+#include "solver/neighbour_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -27,18 +27,18 @@
 // every rank from the whole set (replicated), then each keeps its own.
 #pragma once
 
-#include "case.hpp"
-#include "diagnostics.hpp"
-#include "domain_decomposition.hpp"
-#include "kernel.hpp"
-#include "mass_fit.hpp"
-#include "neighbour_list.hpp"
-#include "pair_interactions.hpp"
-#include "particle_exchange.hpp"
-#include "particle_set.hpp"
-#include "particle_snapshot.hpp"
-#include "particles.hpp"
-#include "sph_scheme.hpp"
+#include "cases/case.hpp"
+#include "solver/diagnostics.hpp"
+#include "solver/domain_decomposition.hpp"
+#include "solver/kernel.hpp"
+#include "solver/mass_fit.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/pair_interactions.hpp"
+#include "solver/particle_exchange.hpp"
+#include "solver/particle_set.hpp"
+#include "solver/particle_snapshot.hpp"
+#include "solver/particles.hpp"
+#include "solver/sph_scheme.hpp"
 
 #include <mpi.h>
 

@@ -1,4 +1,4 @@
-#include "sph_scheme.hpp"
+#include "solver/sph_scheme.hpp"
 
 #include <stdexcept>
 

@@ -3,7 +3,7 @@
 // documented option").
 #pragma once
 
-#include "kernel.hpp"
+#include "solver/kernel.hpp"
 
 #include <string>
 

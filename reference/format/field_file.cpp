@@ -1,4 +1,4 @@
-#include "field_file.hpp"
+#include "reference/format/field_file.hpp"
 
 #include <netcdf.h>
 

@@ -5,7 +5,7 @@
 // written under a temporary name in the same directory and renamed.
 #pragma once
 
-#include "lat_lon_grid.hpp"
+#include "reference/format/lat_lon_grid.hpp"
 
 #include <functional>
 #include <map>

@@ -1,4 +1,4 @@
-#include "lat_lon_grid.hpp"
+#include "reference/format/lat_lon_grid.hpp"
 
 #include <cmath>
 #include <numbers>

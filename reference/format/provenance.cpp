@@ -1,4 +1,4 @@
-#include "provenance.hpp"
+#include "reference/format/provenance.hpp"
 
 #include "build_info.hpp" // generated at build time by reference/format/build_info.cmake
 

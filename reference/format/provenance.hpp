@@ -3,7 +3,7 @@
 // UTC start and end, wall seconds and command line.
 #pragma once
 
-#include "field_file.hpp"
+#include "reference/format/field_file.hpp"
 
 #include <chrono>
 #include <string>

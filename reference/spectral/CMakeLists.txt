@@ -19,10 +19,9 @@ add_library(sphsw_spectral STATIC
   initial_state.cpp
   invariants.cpp
   spectral_model.cpp)
-# The case catalog's headers only: executables link the sphsw_cases objects
-# themselves so that every case's registrar is kept.
-target_include_directories(sphsw_spectral PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/cases
-                           PRIVATE ${SHARP_INCLUDE_DIR})
+# The case catalog's headers only (included as "cases/..."): executables link
+# the sphsw_cases objects themselves so that every case's registrar is kept.
+target_include_directories(sphsw_spectral PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${SHARP_INCLUDE_DIR})
 target_link_libraries(sphsw_spectral PUBLIC sphsw_format PkgConfig::SHARP Eigen3::Eigen MPI::MPI_CXX)
 
 add_executable(sphsw-spectral main.cpp)

@@ -1,4 +1,4 @@
-#include "dissipation.hpp"
+#include "reference/spectral/dissipation.hpp"
 
 #include <array>
 #include <cmath>

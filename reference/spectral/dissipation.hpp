@@ -11,7 +11,7 @@
 // The l = 0 mode (the mass) is never touched.
 #pragma once
 
-#include "spectral_truncation.hpp"
+#include "reference/spectral/spectral_truncation.hpp"
 
 #include <string>
 

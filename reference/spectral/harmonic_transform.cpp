@@ -1,4 +1,4 @@
-#include "harmonic_transform.hpp"
+#include "reference/spectral/harmonic_transform.hpp"
 
 #include <sharp.h>
 #include <sharp_almhelpers.h>

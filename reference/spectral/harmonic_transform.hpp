@@ -17,8 +17,8 @@
 //   div F = -sqrt(l (l+1)) E / a,  k . curl F = -sqrt(l (l+1)) B / a.
 #pragma once
 
-#include "ring_grid.hpp"
-#include "spectral_truncation.hpp"
+#include "reference/spectral/ring_grid.hpp"
+#include "reference/spectral/spectral_truncation.hpp"
 
 #include <memory>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "initial_state.hpp"
+#include "reference/spectral/initial_state.hpp"
 
 #include <algorithm>
 #include <cmath>

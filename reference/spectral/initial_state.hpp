@@ -4,9 +4,9 @@
 // W6, LSB) come out exact to round-off; the W5 cone is truncated.
 #pragma once
 
-#include "case.hpp"
-#include "harmonic_transform.hpp"
-#include "model_state.hpp"
+#include "cases/case.hpp"
+#include "reference/spectral/harmonic_transform.hpp"
+#include "reference/spectral/model_state.hpp"
 
 namespace sphsw::spectral {
 

@@ -1,6 +1,6 @@
-#include "invariants.hpp"
+#include "reference/spectral/invariants.hpp"
 
-#include "case.hpp"
+#include "cases/case.hpp"
 
 namespace sphsw::spectral {
 

@@ -7,7 +7,7 @@
 // integrated exactly; the enstrophy's 1/h is not.
 #pragma once
 
-#include "shallow_water_dynamics.hpp"
+#include "reference/spectral/shallow_water_dynamics.hpp"
 
 namespace sphsw::spectral {
 

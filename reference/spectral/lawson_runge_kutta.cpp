@@ -1,4 +1,4 @@
-#include "lawson_runge_kutta.hpp"
+#include "reference/spectral/lawson_runge_kutta.hpp"
 
 #include <cmath>
 

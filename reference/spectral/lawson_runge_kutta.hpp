@@ -17,9 +17,9 @@
 // the tendency per step instead of one.
 #pragma once
 
-#include "dissipation.hpp"
-#include "shallow_water_dynamics.hpp"
-#include "time_stepper.hpp"
+#include "reference/spectral/dissipation.hpp"
+#include "reference/spectral/shallow_water_dynamics.hpp"
+#include "reference/spectral/time_stepper.hpp"
 
 namespace sphsw::spectral {
 

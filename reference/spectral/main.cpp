@@ -4,10 +4,10 @@
 //
 // writes a field file of spec/formats.md (h, u, v, zeta and hs where the
 // case has topography) on the 1-degree grid at the output days.
-#include "field_file.hpp"
-#include "provenance.hpp"
-#include "registry.hpp"
-#include "spectral_model.hpp"
+#include "reference/format/field_file.hpp"
+#include "reference/format/provenance.hpp"
+#include "cases/registry.hpp"
+#include "reference/spectral/spectral_model.hpp"
 
 #include <CLI/CLI.hpp>
 #include <omp.h>

@@ -4,7 +4,7 @@
 // coefficients of one truncation.
 #pragma once
 
-#include "spectral_truncation.hpp"
+#include "reference/spectral/spectral_truncation.hpp"
 
 namespace sphsw::spectral {
 

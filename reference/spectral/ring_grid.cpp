@@ -1,4 +1,4 @@
-#include "ring_grid.hpp"
+#include "reference/spectral/ring_grid.hpp"
 
 #include <sharp_geomhelpers.h>
 

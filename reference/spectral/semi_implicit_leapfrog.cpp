@@ -1,4 +1,4 @@
-#include "semi_implicit_leapfrog.hpp"
+#include "reference/spectral/semi_implicit_leapfrog.hpp"
 
 #include <cmath>
 #include <utility>

@@ -26,9 +26,9 @@
 // scheme's second order. nu = 0 switches filtering off.
 #pragma once
 
-#include "dissipation.hpp"
-#include "shallow_water_dynamics.hpp"
-#include "time_stepper.hpp"
+#include "reference/spectral/dissipation.hpp"
+#include "reference/spectral/shallow_water_dynamics.hpp"
+#include "reference/spectral/time_stepper.hpp"
 
 namespace sphsw::spectral {
 

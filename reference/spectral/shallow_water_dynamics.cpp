@@ -1,4 +1,4 @@
-#include "shallow_water_dynamics.hpp"
+#include "reference/spectral/shallow_water_dynamics.hpp"
 
 #include <cmath>
 

@@ -15,8 +15,8 @@
 // tendency exactly, because a divergence has no l = 0 component.
 #pragma once
 
-#include "harmonic_transform.hpp"
-#include "model_state.hpp"
+#include "reference/spectral/harmonic_transform.hpp"
+#include "reference/spectral/model_state.hpp"
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
-#include "spectral_model.hpp"
+#include "reference/spectral/spectral_model.hpp"
 
-#include "lawson_runge_kutta.hpp"
+#include "reference/spectral/lawson_runge_kutta.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,14 +4,14 @@
 // points of any ring grid (the 1-degree output grid of spec/formats.md).
 #pragma once
 
-#include "case.hpp"
-#include "dissipation.hpp"
-#include "harmonic_transform.hpp"
-#include "initial_state.hpp"
-#include "invariants.hpp"
-#include "lat_lon_grid.hpp"
-#include "semi_implicit_leapfrog.hpp"
-#include "time_stepper.hpp"
+#include "cases/case.hpp"
+#include "reference/spectral/dissipation.hpp"
+#include "reference/spectral/harmonic_transform.hpp"
+#include "reference/spectral/initial_state.hpp"
+#include "reference/spectral/invariants.hpp"
+#include "reference/format/lat_lon_grid.hpp"
+#include "reference/spectral/semi_implicit_leapfrog.hpp"
+#include "reference/spectral/time_stepper.hpp"
 
 #include <memory>
 

@@ -1,7 +1,7 @@
 // What the model needs from a time integration scheme.
 #pragma once
 
-#include "model_state.hpp"
+#include "reference/spectral/model_state.hpp"
 
 namespace sphsw::spectral {
 

@@ -1,9 +1,9 @@
 // sphsw cases: the catalog (cases/*.toml) as a table, or as JSON for
 // machines: id, title, source, reference kind, variants, run length, ladder,
 // and, for a case that cannot be run, why.
-#include "commands.hpp"
+#include "solver/cli/commands.hpp"
 
-#include "catalog.hpp"
+#include "cases/catalog.hpp"
 
 #include <cstdio>
 #include <iostream>

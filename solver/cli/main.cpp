@@ -1,5 +1,5 @@
 // sphsw: Lagrangian SPH shallow water solver on the rotating sphere.
-#include "commands.hpp"
+#include "solver/cli/commands.hpp"
 
 #include <mpi.h>
 

@@ -1,10 +1,10 @@
 // sphsw reference: the analytic reference field file of a case on the
 // 1-degree grid, evaluated from the case's exact solution (no solver).
-#include "commands.hpp"
+#include "solver/cli/commands.hpp"
 
-#include "field_file.hpp"
-#include "provenance.hpp"
-#include "registry.hpp"
+#include "reference/format/field_file.hpp"
+#include "reference/format/provenance.hpp"
+#include "cases/registry.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
 // sphsw run: one case from particles to a run file.
-#include "commands.hpp"
+#include "solver/cli/commands.hpp"
 
-#include "catalog.hpp"
-#include "field_file.hpp"
-#include "provenance.hpp"
-#include "registry.hpp"
-#include "restart_file.hpp"
-#include "run_driver.hpp"
+#include "cases/catalog.hpp"
+#include "reference/format/field_file.hpp"
+#include "reference/format/provenance.hpp"
+#include "cases/registry.hpp"
+#include "solver/restart_file.hpp"
+#include "solver/run_driver.hpp"
 
 #include <mpi.h>
 #include <unistd.h>

@@ -1,8 +1,8 @@
 // Benchmark (prints figures; asserts nothing): pair interactions per second
 // in the depth and force loops, and seconds per step, for W6 at given N.
 //   build/tests/pair_loop_benchmark [N ...]     (default 10242 40962)
-#include "registry.hpp"
-#include "simulation.hpp"
+#include "cases/registry.hpp"
+#include "solver/simulation.hpp"
 
 #include <mpi.h>
 

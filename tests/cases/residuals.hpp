@@ -15,7 +15,7 @@
 // Continuity: R_h = dh/dt + div_s(h U). Advection (W1): R_h = dh/dt + U . grad_s h.
 #pragma once
 
-#include "case.hpp"
+#include "cases/case.hpp"
 
 #include <cmath>
 

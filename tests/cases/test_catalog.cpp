@@ -1,8 +1,8 @@
 // The declarative catalog (cases/*.toml) and the C++ registry must agree:
 // the same ids, titles, sources, physics terms, parameters, run lengths,
 // output days and availability, for every variant.
-#include "catalog.hpp"
-#include "registry.hpp"
+#include "cases/catalog.hpp"
+#include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,9 +2,9 @@
 // ladder's smallest N, with the catalog's solver settings: a short run
 // (0.05 days, a few steps) that must stay finite, on the sphere, and keep
 // its mass.
-#include "catalog.hpp"
-#include "registry.hpp"
-#include "simulation.hpp"
+#include "cases/catalog.hpp"
+#include "cases/registry.hpp"
+#include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
 

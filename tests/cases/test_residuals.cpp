@@ -5,9 +5,9 @@
 // the differencing error alone, so it must be small and fall by 2^4 = 16
 // when the steps are halved. A transcription mistake leaves an O(1) residual
 // that does not fall.
-#include "residuals.hpp"
+#include "tests/cases/residuals.hpp"
 
-#include "registry.hpp"
+#include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,13 +4,13 @@
 // design (neighbours in global-id order, integer reductions) makes the
 // floating-point operations themselves independent of the decomposition, so
 // any difference at all is a bug, not round-off.
-#include "domain_decomposition.hpp"
-#include "neighbour_grid.hpp"
-#include "particle_exchange.hpp"
-#include "particle_set.hpp"
-#include "registry.hpp"
-#include "reproducible_sum.hpp"
-#include "simulation.hpp"
+#include "solver/domain_decomposition.hpp"
+#include "solver/neighbour_grid.hpp"
+#include "solver/particle_exchange.hpp"
+#include "solver/particle_set.hpp"
+#include "cases/registry.hpp"
+#include "solver/reproducible_sum.hpp"
+#include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
 #include <mpi.h>

@@ -1,5 +1,5 @@
 // Geometry on the sphere: distances, tangents and the geodesic drift.
-#include "geometry.hpp"
+#include "solver/geometry.hpp"
 
 #include <gtest/gtest.h>
 #include <random>

@@ -1,10 +1,10 @@
 // Kernel normalisation on the sphere, and what the summation depth does
 // with a constant depth.
-#include "kernel.hpp"
-#include "mass_fit.hpp"
-#include "neighbour_list.hpp"
-#include "pair_interactions.hpp"
-#include "particle_set.hpp"
+#include "solver/kernel.hpp"
+#include "solver/mass_fit.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/pair_interactions.hpp"
+#include "solver/particle_set.hpp"
 
 #include <gtest/gtest.h>
 #include <numbers>

@@ -1,6 +1,6 @@
 // The neighbour grid against brute force, where lon-lat grids go wrong:
 // uniform random sets, clusters at both poles, and sets across the 0/360 seam.
-#include "neighbour_grid.hpp"
+#include "solver/neighbour_grid.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // A lake at rest over the W5 mountain stays at rest: the topography term
 // uses the same pair operator as the depth gradient, so a flat free surface
 // h + hs exerts no force (the well-balanced property).
-#include "registry.hpp"
-#include "simulation.hpp"
+#include "cases/registry.hpp"
+#include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
 

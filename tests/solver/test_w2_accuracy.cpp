@@ -1,10 +1,10 @@
 // W2 (steady geostrophic flow) at N = 2562 for one day: the normalised
 // l2(h) on the 1-degree grid against the exact solution.
-#include "grid_interpolation.hpp"
-#include "lat_lon_grid.hpp"
-#include "registry.hpp"
-#include "run_driver.hpp"
-#include "simulation.hpp"
+#include "solver/grid_interpolation.hpp"
+#include "reference/format/lat_lon_grid.hpp"
+#include "cases/registry.hpp"
+#include "solver/run_driver.hpp"
+#include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
 #include <numbers>

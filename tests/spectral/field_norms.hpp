@@ -1,8 +1,8 @@
 // Normalised l2 norms of W section 4 on the 1-degree grid, for the tests.
 #pragma once
 
-#include "lat_lon_grid.hpp"
-#include "spectral_model.hpp"
+#include "reference/format/lat_lon_grid.hpp"
+#include "reference/spectral/spectral_model.hpp"
 
 #include <cmath>
 #include <functional>

@@ -1,8 +1,8 @@
 // The libsharp wrapper: round trips, and the sign and scale conventions of
 // the wind transforms against analytic solid-body rotations.
-#include "harmonic_transform.hpp"
-#include "initial_state.hpp"
-#include "registry.hpp"
+#include "reference/spectral/harmonic_transform.hpp"
+#include "reference/spectral/initial_state.hpp"
+#include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // Steady states the model must hold: W2 (exactly representable at any T
 // >= 2, so the error is round-off) and the balanced Galewsky jet; mass to
 // round-off in every run.
-#include "field_norms.hpp"
-#include "registry.hpp"
+#include "tests/spectral/field_norms.hpp"
+#include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // its output path (synthesis on the 1-degree grid) still reproduce what
 // reference/data/spectral_rerun_W5_T42.nc holds. Regenerate that file with the
 // command in docs/spectral_reference.md when the model changes on purpose.
-#include "field_norms.hpp"
-#include "registry.hpp"
+#include "tests/spectral/field_norms.hpp"
+#include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
 #include <netcdf.h>

@@ -2,8 +2,8 @@
 // time-dependent exact LSB solution: halving dt must divide the error by
 // about four (second order). Issue 5 asks for T63 over 5 days; the long
 // table is in convergence_study.py, this is the quick version (T42, 1 day).
-#include "field_norms.hpp"
-#include "registry.hpp"
+#include "tests/spectral/field_norms.hpp"
+#include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
 
