@@ -1,16 +1,20 @@
-// A test case of the catalog: data plus small functions.
+// A test case: its catalog entry (data, cases/<id>.toml) plus the small
+// functions of its fields (one C++ file per case, cases/<id>_<name>.cpp).
 //
 // Every part of sphsw that needs a case (the SPH solver, the spectral
 // reference model, the analytic reference writer) reads it through this
-// interface, so each case is defined exactly once. A case lives in one file
-// under cases/ and registers itself (see registry.hpp); nothing else in the
-// project names it.
+// interface, so each case is defined exactly once: what is data (id, title,
+// source, physics terms, parameters, run length, output days) comes from
+// the catalog entry, what is a formula from the C++ file, which reads its
+// constants from the entry's parameters. A case registers itself by id
+// (registry.hpp); nothing else in the project names it.
 #pragma once
+
+#include "cases/catalog.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +22,8 @@ namespace sphsw {
 
 using Vec3 = Eigen::Vector3d;
 
-// Physical constants shared by all cases (Williamson et al. 1992, table 1).
+// Physical constants shared by all cases (Williamson et al. 1992, table 1;
+// docs/cases.md).
 namespace earth {
 inline constexpr double radius = 6.37122e6;       // a [m]
 inline constexpr double rotation_rate = 7.292e-5; // Omega [1/s]
@@ -26,33 +31,32 @@ inline constexpr double gravity = 9.80616;        // g [m/s^2]
 inline constexpr double day = 86400.0;            // [s]
 } // namespace earth
 
-// Which terms of the shallow water equations a case switches on. A case that
-// does not need a term must not pay for it (no topography where hs = 0, no
-// momentum equation for pure advection).
-struct PhysicsTerms {
-  bool momentum = true;   // false: particles follow the prescribed wind
-  bool coriolis = true;
-  bool topography = false;
-};
-
-// Options a user may give on the command line; a case rejects the ones it
-// does not understand or that are out of range (std::invalid_argument).
-struct CaseOptions {
-  std::optional<double> alpha;      // rotation angle [rad], W1/W2/W3
-  std::optional<bool> perturbed;    // GAL
-};
-
 class Case {
 public:
   virtual ~Case() = default;
 
-  virtual std::string id() const = 0;      // catalog id, upper case: "W2"
-  virtual std::string title() const = 0;
-  virtual std::string source() const = 0;  // paper and section
-  virtual PhysicsTerms terms() const = 0;
+  // From the catalog entry.
+  const CatalogEntry& catalog() const { return entry_; }
+  const std::string& id() const { return entry_.id; }        // upper case: "W2"
+  const std::string& title() const { return entry_.title; }
+  const std::string& source() const { return entry_.source; } // paper and section
+  const PhysicsTerms& terms() const { return entry_.terms; }
+  // The options the case was made with, defaults filled in (alpha of W1,
+  // W2, W3, LSB; perturbed of GAL).
+  const CaseOptions& options() const { return options_; }
 
-  // Case parameters, named as in spec/cases.md; written as attributes.
-  virtual std::map<std::string, double> parameters() const = 0;
+  // The parameters written as attributes (docs/file_contract.md): the
+  // catalog's [parameters], the options (alpha, perturbed as 0/1) and what
+  // the case derives from them (derived_parameters, e.g. GAL's h0).
+  std::map<std::string, double> parameters() const;
+
+  // Run length and output days of the catalog variant these options are,
+  // else the case's [run].
+  double default_days() const;
+  std::vector<double> default_output_days() const;
+
+  // "W2 alpha=0.05" style label for listings and run folders.
+  std::string label() const;
 
   // Rotation vector Omega_vec [1/s] (W2 and W3 tilt it with alpha).
   virtual Vec3 rotation_vector() const = 0;
@@ -72,11 +76,18 @@ public:
   // Relative vorticity of the exact solution; NaN where not provided.
   virtual double exact_vorticity(double t, const Vec3& X) const;
 
-  virtual double default_days() const = 0;
-  virtual std::vector<double> default_output_days() const = 0;
+protected:
+  Case(CatalogEntry entry, CaseOptions resolved);
 
-  // "W2 alpha=0.05" style label for listings and run folders.
-  std::string label() const;
+  // A number of the catalog's [parameters]; throws std::runtime_error naming
+  // the catalog file if it is missing.
+  double parameter(const std::string& name) const;
+  // Parameters computed from the catalog's (written with them).
+  virtual std::map<std::string, double> derived_parameters() const { return {}; }
+
+private:
+  CatalogEntry entry_;
+  CaseOptions options_;
 };
 
 } // namespace sphsw

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -156,10 +157,24 @@ CatalogEntry load_catalog_file(const std::string& path) {
 
   if (const auto* so = t["solver"].as_table())
     for (const auto& [k, v] : *so) {
-      const auto d = v.value<double>();
-      if (!d) fail(path, "solver option '" + std::string(k.str()) + "' must be a number");
-      c.solver_options[std::string(k.str())] = *d;
+      const std::string key(k.str());
+      if (const auto d = v.value<double>()) c.solver_options[key] = *d;
+      else if (const auto text = v.value<std::string>()) c.solver_options[key] = *text;
+      else fail(path, "solver option '" + key + "' must be a number or a name");
     }
+
+  if (const auto* sp = t["spectral"].as_table()) {
+    c.spectral.supported = true;
+    c.spectral.dissipation = (*sp)["dissipation"].value_or(std::string("none"));
+    if (c.spectral.dissipation == "diffusion") {
+      c.spectral.coefficient = number((*sp)["coefficient"], "spectral.coefficient", path);
+      if (!(c.spectral.coefficient > 0)) fail(path, "spectral.coefficient must be positive");
+    } else if (c.spectral.dissipation != "none" && c.spectral.dissipation != "stswm-hyperdiffusion") {
+      fail(path, "spectral.dissipation must be none, stswm-hyperdiffusion or diffusion, got '" +
+                     c.spectral.dissipation + "'");
+    }
+    if (!c.terms.momentum) fail(path, "[spectral]: the spectral model solves the full equations, not advection only");
+  }
 
   if (const auto* vars = t["variants"].as_array()) {
     for (const auto& node : *vars) {
@@ -181,6 +196,37 @@ CatalogEntry load_catalog_file(const std::string& path) {
   return c;
 }
 
+std::string CatalogVariant::slug() const {
+  std::string s;
+  if (options.alpha) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "alpha%.4g", *options.alpha);
+    s = buf;
+  }
+  if (options.perturbed) s += std::string(s.empty() ? "" : "_") + "perturbed" + (*options.perturbed ? "1" : "0");
+  if (!s.empty()) return s;
+  bool run = false;
+  for (const unsigned char ch : name) {
+    const bool keep = std::isalnum(ch) || ch == '.' || ch == '=' || ch == '-';
+    if (keep) s += static_cast<char>(ch);
+    else if (!run) s += '_';
+    run = !keep;
+  }
+  return s;
+}
+
+bool CatalogVariant::matches(const CaseOptions& resolved) const {
+  if (options.alpha && resolved.alpha != options.alpha) return false;
+  if (options.perturbed && resolved.perturbed != options.perturbed) return false;
+  return true;
+}
+
+const CatalogVariant* CatalogEntry::variant_of(const CaseOptions& resolved) const {
+  for (const auto& v : variants)
+    if (v.matches(resolved)) return &v;
+  return nullptr;
+}
+
 std::vector<CatalogEntry> load_catalog(const std::string& directory) {
   if (!fs::is_directory(directory)) throw std::runtime_error("catalog directory " + directory + " does not exist");
   std::vector<CatalogEntry> all;
@@ -190,6 +236,16 @@ std::vector<CatalogEntry> load_catalog(const std::string& directory) {
   for (std::size_t i = 1; i < all.size(); ++i)
     if (all[i].id == all[i - 1].id) throw std::runtime_error("catalog: case " + all[i].id + " defined twice");
   return all;
+}
+
+CatalogEntry catalog_entry(const std::string& id, const std::string& directory) {
+  std::string want = id, known;
+  for (auto& ch : want) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  for (auto& entry : load_catalog(directory)) {
+    if (entry.id == want) return entry;
+    known += (known.empty() ? "" : ", ") + entry.id;
+  }
+  throw std::invalid_argument("unknown case '" + id + "' (known: " + known + ")");
 }
 
 } // namespace sphsw

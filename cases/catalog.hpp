@@ -1,19 +1,37 @@
-// The declarative catalog: one TOML file per case in cases/ (w1.toml ...
-// lsb.toml) with what users browse and campaigns iterate over: id, title,
-// source, physics terms, parameters, named variants, run length and output
-// days, reference kind, resolution ladder and pass/fail thresholds. The
-// fields themselves stay in the C++ case files (registry.hpp);
-// tests/cases/test_catalog.cpp checks that both agree.
+// The case catalog: one TOML file per case in cases/ (w1.toml ... lsb.toml),
+// the one place of every fact about a case that is data: id, title, source,
+// physics terms, parameters, named variants, run length and output days,
+// reference kind, resolution ladder, pass/fail thresholds, solver settings
+// and spectral-model settings. This file is its one parser; `sphsw cases
+// --json` hands the same entries to the validation layer. The fields
+// themselves (initial state, topography, exact solution) are the C++ case
+// files' (case.hpp, registry.hpp). docs/cases.md describes the format.
 #pragma once
-
-#include "cases/case.hpp"
 
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace sphsw {
+
+// Which terms of the shallow water equations a case switches on. A case that
+// does not need a term must not pay for it (no topography where hs = 0, no
+// momentum equation for pure advection).
+struct PhysicsTerms {
+  bool momentum = true;   // false: particles follow the prescribed wind
+  bool coriolis = true;
+  bool topography = false;
+};
+
+// The options that select a variant of a case (sphsw run --alpha,
+// --perturbed); a case rejects those it does not take (std::invalid_argument).
+struct CaseOptions {
+  std::optional<double> alpha;      // rotation angle [rad], W1/W2/W3/LSB
+  std::optional<bool> perturbed;    // GAL
+};
 
 enum class ReferenceKind { analytic, spectral, unavailable };
 std::string reference_kind_name(ReferenceKind k);
@@ -24,6 +42,13 @@ struct CatalogVariant {
   double days = 0;             // run length (the case's unless overridden)
   std::vector<double> output_days;
   ReferenceKind reference = ReferenceKind::analytic;
+
+  // A file-name fragment: "alpha0.05", "perturbed1", else the name with
+  // anything but [A-Za-z0-9.=-] replaced by '_'. Names run folders and
+  // stored analytic references.
+  std::string slug() const;
+  // Whether a case made with 'resolved' options is this variant.
+  bool matches(const CaseOptions& resolved) const;
 };
 
 struct CatalogThresholds {
@@ -32,12 +57,26 @@ struct CatalogThresholds {
   std::string expected_failure;          // non-empty: a known failure, and why
 };
 
+// The spectral transform model's settings for a case ([spectral]): a case
+// with the table is one the model runs (sphsw-spectral, and the campaigns'
+// second method); 'dissipation' is its default dissipation.
+struct CatalogSpectral {
+  bool supported = false;
+  std::string dissipation = "none";  // none | stswm-hyperdiffusion | diffusion
+  double coefficient = 0;            // diffusion: nu [m^2/s]
+};
+
+// A value of a [solver] setting: a number, or a name (e.g. a kernel).
+using SettingValue = std::variant<double, std::string>;
+
 struct CatalogEntry {
   std::string id, title, source;
   std::string file;                      // the TOML file it came from
   PhysicsTerms terms;
   std::map<std::string, double> parameters;
-  std::vector<CatalogVariant> variants;  // empty for unavailable cases
+  // The first is the case's default (what `sphsw run --case ID` runs); empty
+  // for unavailable cases.
+  std::vector<CatalogVariant> variants;
   double days = 0;
   std::vector<double> output_days;
   ReferenceKind reference = ReferenceKind::unavailable;
@@ -45,10 +84,14 @@ struct CatalogEntry {
   std::vector<std::size_t> ladder;
   CatalogThresholds thresholds;
   // Solver settings the case is to be run with where they differ from the
-  // solver's defaults (e.g. W1's eta), by option name without the dashes.
-  std::map<std::string, double> solver_options;
+  // solver's defaults (e.g. W1's eta), by option name without the dashes;
+  // the solver applies them (solver/run_settings.hpp).
+  std::map<std::string, SettingValue> solver_options;
+  CatalogSpectral spectral;
 
   bool available() const { return reference != ReferenceKind::unavailable; }
+  // The variant a case made with these (resolved) options is, if any.
+  const CatalogVariant* variant_of(const CaseOptions& resolved) const;
 };
 
 // The directory of the catalog: $SPHSW_CATALOG_DIR if set, else the source
@@ -61,5 +104,9 @@ CatalogEntry load_catalog_file(const std::string& path);
 
 // Every *.toml in 'directory', sorted by id (W1..W7 in order, then GAL, LSB).
 std::vector<CatalogEntry> load_catalog(const std::string& directory = catalog_directory());
+
+// The entry of one case (id case-insensitive). Throws std::invalid_argument
+// "unknown case 'X' (known: W1, ...)" for an id the catalog does not have.
+CatalogEntry catalog_entry(const std::string& id, const std::string& directory = catalog_directory());
 
 } // namespace sphsw

@@ -17,7 +17,10 @@ constexpr double pi = std::numbers::pi;
 
 class UnstableJet final : public Case {
 public:
-  explicit UnstableJet(bool perturbed) : perturbed_(perturbed) {
+  UnstableJet(const CatalogEntry& entry, bool perturbed)
+      : Case(entry, {{}, perturbed}), u_max(parameter("u_max")), th0(parameter("th0")), th1(parameter("th1")),
+        mean_depth(parameter("mean_depth")), h_hat(parameter("h_hat")), alpha(parameter("perturbation_alpha")),
+        beta(parameter("perturbation_beta")), th2(parameter("th2")), perturbed_(perturbed) {
     // Cumulative balance integral at panel edges across the jet; the
     // integrand vanishes outside (th0, th1).
     edges_.resize(panels + 1);
@@ -35,19 +38,6 @@ public:
     h0_ = mean_depth + 0.5 * mean_integral / earth::gravity;
   }
 
-  std::string id() const override { return "GAL"; }
-  std::string title() const override { return "Barotropically unstable mid-latitude jet"; }
-  std::string source() const override { return "Galewsky, Scott & Polvani 2004, Tellus A 56, 429-440, sec. 3"; }
-  PhysicsTerms terms() const override { return {true, true, false}; }
-  // The perturbation's widths are G's alpha and beta; they are written as
-  // perturbation_alpha and perturbation_beta because "alpha" names the
-  // rotation angle of W1-W3 everywhere else (labels, reference lookup).
-  std::map<std::string, double> parameters() const override {
-    return {{"perturbed", perturbed_ ? 1.0 : 0.0}, {"u_max", u_max},         {"th0", th0},
-            {"th1", th1},                          {"h0", h0_},              {"mean_depth", mean_depth},
-            {"h_hat", h_hat},                      {"perturbation_alpha", alpha}, {"perturbation_beta", beta},
-            {"th2", th2}};
-  }
   Vec3 rotation_vector() const override { return {0, 0, earth::rotation_rate}; }
 
   double depth(const Vec3& X) const override {
@@ -78,24 +68,27 @@ public:
     return (zonal_wind(th) * std::tan(th) - du) / earth::radius;
   }
 
-  double default_days() const override { return perturbed_ ? 6 : 5; }
-  std::vector<double> default_output_days() const override {
-    return perturbed_ ? std::vector<double>{4, 5, 6} : std::vector<double>{1, 2, 3, 4, 5};
-  }
-
-  static constexpr double u_max = 80.0, th0 = pi / 7, th1 = pi / 2 - th0, mean_depth = 10000.0;
-  static constexpr double h_hat = 120.0, alpha = 1.0 / 3, beta = 1.0 / 15, th2 = pi / 4;
+protected:
+  // h0, set by the mean depth, is written with the catalog's parameters.
+  std::map<std::string, double> derived_parameters() const override { return {{"h0", h0_}}; }
 
 private:
   static constexpr int panels = 400;
+  // The jet u_max [m/s] between th0 = pi/7 and th1 = pi/2 - th0, the global
+  // mean depth [m], and the perturbation's height h_hat [m], widths alpha =
+  // 1/3, beta = 1/15 and latitude th2 = pi/4: the catalog's [parameters]
+  // (the widths as perturbation_alpha and perturbation_beta, because "alpha"
+  // names the rotation angle of W1-W3 everywhere else: labels, reference
+  // lookup).
+  const double u_max, th0, th1, mean_depth, h_hat, alpha, beta, th2;
 
-  static double zonal_wind(double th) {
+  double zonal_wind(double th) const {
     if (th <= th0 || th >= th1) return 0.0;
     const double e_n = std::exp(-4.0 / ((th1 - th0) * (th1 - th0)));
     return u_max / e_n * std::exp(1.0 / ((th - th0) * (th - th1)));
   }
   // a u (f + u tan th / a), the integrand of the gradient-wind balance.
-  static double integrand(double th) {
+  double integrand(double th) const {
     const double u = zonal_wind(th);
     return earth::radius * u * (2 * earth::rotation_rate * std::sin(th) + u * std::tan(th) / earth::radius);
   }
@@ -106,7 +99,7 @@ private:
     if (th >= th1) return cumulative_.back();
     const auto k = static_cast<std::size_t>((th - th0) / (th1 - th0) * panels);
     const std::size_t kk = std::min<std::size_t>(k, panels - 1);
-    return cumulative_[kk] + gauss_legendre([](double s) { return integrand(s); }, edges_[kk], th);
+    return cumulative_[kk] + gauss_legendre([this](double s) { return integrand(s); }, edges_[kk], th);
   }
 
   bool perturbed_;
@@ -114,11 +107,12 @@ private:
   std::vector<double> edges_, cumulative_;
 };
 
-const bool registered = register_case({"GAL", "Barotropically unstable mid-latitude jet", "",
-                                        [](const CaseOptions& o) -> std::unique_ptr<Case> {
-                                          reject_alpha(o, "GAL");
-                                          return std::make_unique<UnstableJet>(o.perturbed.value_or(false)); // --perturbed selects the unstable case
-                                        }});
+const bool registered = register_case("GAL", [](const CatalogEntry& entry, const CaseOptions& o) -> std::unique_ptr<Case> {
+  reject_alpha(o, entry);
+  // --perturbed selects the unstable case; the default is the first variant's.
+  const bool perturbed = o.perturbed ? *o.perturbed : entry.variants.front().options.perturbed.value_or(false);
+  return std::make_unique<UnstableJet>(entry, perturbed);
+});
 
 } // namespace
 } // namespace sphsw

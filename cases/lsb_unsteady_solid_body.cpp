@@ -11,24 +11,15 @@
 #include "cases/sphere_coordinates.hpp"
 
 #include <cmath>
-#include <numbers>
 
 namespace sphsw {
 namespace {
 
 class UnsteadySolidBody final : public Case {
 public:
-  explicit UnsteadySolidBody(double alpha) : alpha_(alpha), c_(tilted_axis(alpha)) {}
+  UnsteadySolidBody(const CatalogEntry& entry, double alpha)
+      : Case(entry, {alpha, {}}), v0(parameter("v0")), k1(parameter("k1")), c_(tilted_axis(alpha)) {}
 
-  std::string id() const override { return "LSB"; }
-  std::string title() const override { return "Unsteady solid-body rotation with polar topography"; }
-  std::string source() const override {
-    return "Laeuter, Handorf & Dethloff 2005, J. Comput. Phys. 210, 535-553, sec. 4.2";
-  }
-  PhysicsTerms terms() const override { return {true, true, true}; }
-  std::map<std::string, double> parameters() const override {
-    return {{"alpha", alpha_}, {"v0", v0}, {"k1", k1}};
-  }
   Vec3 rotation_vector() const override { return {0, 0, earth::rotation_rate}; }
 
   double topography(const Vec3& X) const override {
@@ -53,13 +44,9 @@ public:
     return 2 * v0 / earth::radius * axis(t).dot(X / earth::radius);
   }
 
-  double default_days() const override { return 5; }
-  std::vector<double> default_output_days() const override { return {1, 2, 3, 4, 5}; }
-
-  static constexpr double v0 = 2 * std::numbers::pi * earth::radius / (12 * earth::day);
-  static constexpr double k1 = 133681.0;
-
 private:
+  const double v0, k1; // 2 pi a / (12 days) [m/s]; [m^2/s^2]: the catalog's [parameters]
+
   // c(t): the inertial axis c in the basis b1(t), b2(t), b3 of the frame
   // rotating at Omega about z.
   Vec3 axis(double t) const {
@@ -68,16 +55,13 @@ private:
     return {c_.dot(b1), c_.dot(b2), c_.dot(b3)};
   }
 
-  double alpha_;
   Vec3 c_;
 };
 
-const bool registered = register_case({"LSB", "Unsteady solid-body rotation with polar topography", "",
-                                        [](const CaseOptions& o) -> std::unique_ptr<Case> {
-                                          reject_perturbed(o, "LSB");
-                                          return std::make_unique<UnsteadySolidBody>(
-                                              checked_alpha(o, "LSB", std::numbers::pi / 4));
-                                        }});
+const bool registered = register_case("LSB", [](const CatalogEntry& entry, const CaseOptions& o) -> std::unique_ptr<Case> {
+  reject_perturbed(o, entry);
+  return std::make_unique<UnsteadySolidBody>(entry, checked_alpha(o, entry));
+});
 
 } // namespace
 } // namespace sphsw

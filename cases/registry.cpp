@@ -8,9 +8,9 @@
 namespace sphsw {
 
 namespace {
-std::map<std::string, CaseEntry>& entries() {
-  static std::map<std::string, CaseEntry> catalog; // constructed on first use
-  return catalog;
+std::map<std::string, CaseFactory>& factories() {
+  static std::map<std::string, CaseFactory> all; // constructed on first use
+  return all;
 }
 std::string upper(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::toupper(c); });
@@ -18,28 +18,27 @@ std::string upper(std::string s) {
 }
 } // namespace
 
-bool register_case(CaseEntry entry) {
-  entry.id = upper(entry.id);
-  entries()[entry.id] = std::move(entry);
+bool register_case(const std::string& id, CaseFactory make) {
+  factories()[upper(id)] = std::move(make);
   return true;
 }
 
-std::vector<CaseEntry> case_catalog() {
-  std::vector<CaseEntry> all;
-  for (const auto& [id, e] : entries()) all.push_back(e);
-  return all;
+std::vector<std::string> registered_cases() {
+  std::vector<std::string> ids;
+  for (const auto& [id, f] : factories()) ids.push_back(id);
+  return ids;
+}
+
+std::unique_ptr<Case> make_case(const CatalogEntry& entry, const CaseOptions& options) {
+  if (!entry.available()) throw std::invalid_argument("case " + entry.id + " is unavailable: " + entry.unavailable_reason);
+  const auto it = factories().find(entry.id);
+  if (it == factories().end())
+    throw std::invalid_argument("case " + entry.id + " (" + entry.file + ") has no C++ definition in cases/");
+  return it->second(entry, options);
 }
 
 std::unique_ptr<Case> make_case(const std::string& id, const CaseOptions& options) {
-  const auto it = entries().find(upper(id));
-  if (it == entries().end()) {
-    std::string known;
-    for (const auto& [k, e] : entries()) known += (known.empty() ? "" : ", ") + k;
-    throw std::invalid_argument("unknown case '" + id + "' (known: " + known + ")");
-  }
-  if (!it->second.make)
-    throw std::invalid_argument("case " + it->first + " is unavailable: " + it->second.availability);
-  return it->second.make(options);
+  return make_case(catalog_entry(id), options);
 }
 
 } // namespace sphsw

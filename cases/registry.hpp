@@ -1,6 +1,8 @@
-// The catalog: every case file registers a factory here at static
-// initialisation, so adding a case is adding a file (cases/CMakeLists.txt
-// builds cases/*.cpp as an object library, which keeps the registrars).
+// The C++ half of the catalog: every case file registers the factory of its
+// fields here, by id, at static initialisation, so adding a case is adding
+// a TOML file and a C++ file (cases/CMakeLists.txt builds cases/*.cpp into a
+// library linked whole, which keeps the registrars). Unavailable cases
+// (reference kind "unavailable") are TOML files only.
 #pragma once
 
 #include "cases/case.hpp"
@@ -12,23 +14,22 @@
 
 namespace sphsw {
 
-using CaseFactory = std::function<std::unique_ptr<Case>(const CaseOptions&)>;
+// Makes the case from its catalog entry and the options as given: fills in
+// the defaults (the entry's first variant, case_options.hpp) and rejects the
+// options the case does not take (std::invalid_argument, one line).
+using CaseFactory = std::function<std::unique_ptr<Case>(const CatalogEntry&, const CaseOptions&)>;
 
-struct CaseEntry {
-  std::string id;           // upper case
-  std::string title;
-  std::string availability; // empty when runnable, else why it is not
-  CaseFactory make;         // empty when unavailable
-};
+// Registers a case's factory; returns true so it can initialise a static.
+bool register_case(const std::string& id, CaseFactory make);
 
-// Registers a case; returns true so it can initialise a static.
-bool register_case(CaseEntry entry);
+// The ids with a factory, sorted.
+std::vector<std::string> registered_cases();
 
-// All registered cases, sorted by id.
-std::vector<CaseEntry> case_catalog();
+// The case of a catalog entry. Throws std::invalid_argument with a one-line
+// message for an unavailable case, one without a C++ file, or bad options.
+std::unique_ptr<Case> make_case(const CatalogEntry& entry, const CaseOptions& options);
 
-// Case by id (case-insensitive). Throws std::invalid_argument with a one-line
-// message for an unknown or unavailable id or bad options.
+// The same by id (case-insensitive), from the catalog in catalog_directory().
 std::unique_ptr<Case> make_case(const std::string& id, const CaseOptions& options);
 
 } // namespace sphsw

@@ -19,16 +19,10 @@ constexpr double pi = std::numbers::pi;
 
 class CosineBell final : public Case {
 public:
-  explicit CosineBell(double alpha)
-      : alpha_(alpha), k_(tilted_axis(alpha)), centre_(point_on_sphere(lon_c, lat_c, 1.0)) {}
+  CosineBell(const CatalogEntry& entry, double alpha)
+      : Case(entry, {alpha, {}}), u0(parameter("u0")), h0(parameter("h0")), R(parameter("R")),
+        k_(tilted_axis(alpha)), centre_(point_on_sphere(parameter("lon_c"), parameter("lat_c"), 1.0)) {}
 
-  std::string id() const override { return "W1"; }
-  std::string title() const override { return "Advection of a cosine bell over the pole"; }
-  std::string source() const override { return "Williamson et al. 1992, J. Comput. Phys. 102, sec. 3 case 1"; }
-  PhysicsTerms terms() const override { return {false, false, false}; }
-  std::map<std::string, double> parameters() const override {
-    return {{"alpha", alpha_}, {"u0", u0}, {"h0", h0}, {"R", R}, {"lon_c", lon_c}, {"lat_c", lat_c}};
-  }
   // Not used by the advection (no Coriolis term); the Earth's, for diagnostics.
   Vec3 rotation_vector() const override { return {0, 0, earth::rotation_rate}; }
 
@@ -48,28 +42,24 @@ public:
     return 2.0 * u0 / earth::radius * k_.dot(X / X.norm());
   }
 
-  double default_days() const override { return 12; }
-  std::vector<double> default_output_days() const override { return {3, 6, 9, 12}; }
-
-  static constexpr double u0 = 2 * pi * earth::radius / (12 * earth::day);
-  static constexpr double h0 = 1000.0, R = earth::radius / 3, lon_c = 1.5 * pi, lat_c = 0.0;
-
 private:
+  // u0 = 2 pi a / (12 days), bell height h0 and radius R = a / 3, centre
+  // (lon_c, lat_c) = (3 pi / 2, 0): the catalog's [parameters].
+  const double u0, h0, R;
+
   // h = (h0/2)(1 + cos(pi r / R)) for great-circle distance r < R, else 0.
   double bell(const Vec3& n) const {
     const double r = earth::radius * std::atan2(n.cross(centre_).norm(), n.dot(centre_));
     return r < R ? 0.5 * h0 * (1 + std::cos(pi * r / R)) : 0.0;
   }
 
-  double alpha_;
   Vec3 k_, centre_;
 };
 
-const bool registered = register_case({"W1", "Advection of a cosine bell over the pole", "",
-                                        [](const CaseOptions& o) -> std::unique_ptr<Case> {
-                                          reject_perturbed(o, "W1");
-                                          return std::make_unique<CosineBell>(checked_alpha(o, "W1", 0.0));
-                                        }});
+const bool registered = register_case("W1", [](const CatalogEntry& entry, const CaseOptions& o) -> std::unique_ptr<Case> {
+  reject_perturbed(o, entry);
+  return std::make_unique<CosineBell>(entry, checked_alpha(o, entry));
+});
 
 } // namespace
 } // namespace sphsw

@@ -4,22 +4,15 @@
 #include "cases/registry.hpp"
 #include "cases/sphere_coordinates.hpp"
 
-#include <numbers>
 
 namespace sphsw {
 namespace {
 
 class SteadyZonalFlow final : public Case {
 public:
-  explicit SteadyZonalFlow(double alpha) : alpha_(alpha), k_(tilted_axis(alpha)) {}
+  SteadyZonalFlow(const CatalogEntry& entry, double alpha)
+      : Case(entry, {alpha, {}}), u0(parameter("u0")), gh0(parameter("gh0")), k_(tilted_axis(alpha)) {}
 
-  std::string id() const override { return "W2"; }
-  std::string title() const override { return "Global steady state nonlinear zonal geostrophic flow"; }
-  std::string source() const override { return "Williamson et al. 1992, J. Comput. Phys. 102, sec. 3 case 2"; }
-  PhysicsTerms terms() const override { return {true, true, false}; }
-  std::map<std::string, double> parameters() const override {
-    return {{"alpha", alpha_}, {"u0", u0}, {"gh0", gh0}};
-  }
   // The rotation axis tilts with the flow so that the state is steady.
   Vec3 rotation_vector() const override { return earth::rotation_rate * k_; }
 
@@ -37,22 +30,15 @@ public:
     return 2.0 * u0 / earth::radius * k_.dot(X) / earth::radius;
   }
 
-  double default_days() const override { return 5; }
-  std::vector<double> default_output_days() const override { return {1, 2, 3, 4, 5}; }
-
-  static constexpr double u0 = 2 * std::numbers::pi * earth::radius / (12 * earth::day);
-  static constexpr double gh0 = 2.94e4;
-
 private:
-  double alpha_;
+  const double u0, gh0; // 2 pi a / (12 days); g h0 [m^2/s^2]
   Vec3 k_;
 };
 
-const bool registered = register_case({"W2", "Global steady state nonlinear zonal geostrophic flow", "",
-                                        [](const CaseOptions& o) -> std::unique_ptr<Case> {
-                                          reject_perturbed(o, "W2");
-                                          return std::make_unique<SteadyZonalFlow>(checked_alpha(o, "W2", 0.0));
-                                        }});
+const bool registered = register_case("W2", [](const CatalogEntry& entry, const CaseOptions& o) -> std::unique_ptr<Case> {
+  reject_perturbed(o, entry);
+  return std::make_unique<SteadyZonalFlow>(entry, checked_alpha(o, entry));
+});
 
 } // namespace
 } // namespace sphsw

@@ -16,31 +16,23 @@
 
 #include <array>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 namespace sphsw {
 namespace {
 
-constexpr double pi = std::numbers::pi;
-
 class CompactZonalFlow final : public Case {
 public:
-  explicit CompactZonalFlow(double alpha) : alpha_(alpha), k_(tilted_axis(alpha)) {
+  CompactZonalFlow(const CatalogEntry& entry, double alpha)
+      : Case(entry, {alpha, {}}), u0(parameter("u0")), gh0(parameter("gh0")), xe(parameter("xe")),
+        th_b(parameter("th_b")), th_e(parameter("th_e")), k_(tilted_axis(alpha)) {
     edges_.resize(panels + 1);
     cumulative_.assign(panels + 1, 0.0);
     for (int i = 0; i <= panels; ++i) edges_[i] = th_b + (th_e - th_b) * i / panels;
     for (int i = 0; i < panels; ++i)
-      cumulative_[i + 1] = cumulative_[i] + gauss_legendre(integrand, edges_[i], edges_[i + 1]);
+      cumulative_[i + 1] = cumulative_[i] + gauss_legendre([this](double s) { return integrand(s); }, edges_[i], edges_[i + 1]);
   }
 
-  std::string id() const override { return "W3"; }
-  std::string title() const override { return "Steady state nonlinear zonal geostrophic flow with compact support"; }
-  std::string source() const override { return "Williamson et al. 1992, J. Comput. Phys. 102, sec. 3 case 3"; }
-  PhysicsTerms terms() const override { return {true, true, false}; }
-  std::map<std::string, double> parameters() const override {
-    return {{"alpha", alpha_}, {"u0", u0}, {"gh0", gh0}, {"xe", xe}, {"th_b", th_b}, {"th_e", th_e}};
-  }
   Vec3 rotation_vector() const override { return earth::rotation_rate * k_; }
 
   double depth(const Vec3& X) const override {
@@ -67,14 +59,11 @@ public:
     return (u * std::tan(th) - du) / earth::radius;
   }
 
-  double default_days() const override { return 5; }
-  std::vector<double> default_output_days() const override { return {1, 2, 3, 4, 5}; }
-
-  static constexpr double u0 = 2 * pi * earth::radius / (12 * earth::day);
-  static constexpr double gh0 = 2.94e4, xe = 0.3, th_b = -pi / 6, th_e = pi / 2;
-
 private:
   static constexpr int panels = 400;
+  // u0 = 2 pi a / (12 days), g h0, the jet's xe and its support (th_b, th_e)
+  // = (-pi/6, pi/2): the catalog's [parameters].
+  const double u0, gh0, xe, th_b, th_e;
 
   // th' = latitude about k(alpha), from atan2 (accurate near the rotated poles).
   double rotated_latitude(const Vec3& X) const {
@@ -82,12 +71,12 @@ private:
     return std::atan2(k_.dot(n), k_.cross(n).norm());
   }
   static double b(double s) { return s > 0 ? std::exp(-1 / s) : 0.0; }
-  static double zonal_wind(double th) {
+  double zonal_wind(double th) const {
     const double x = xe * (th - th_b) / (th_e - th_b);
     return u0 * b(x) * b(xe - x) * std::exp(4 / xe);
   }
   // a u' (2 Omega sin s + u' tan s / a).
-  static double integrand(double s) {
+  double integrand(double s) const {
     const double u = zonal_wind(s);
     if (u == 0.0) return 0.0;
     return earth::radius * u * (2 * earth::rotation_rate * std::sin(s) + u * std::tan(s) / earth::radius);
@@ -96,20 +85,17 @@ private:
     if (th <= th_b) return 0.0;
     if (th >= th_e) return cumulative_.back();
     const auto i = std::min<std::size_t>(static_cast<std::size_t>((th - th_b) / (th_e - th_b) * panels), panels - 1);
-    return cumulative_[i] + gauss_legendre(integrand, edges_[i], th);
+    return cumulative_[i] + gauss_legendre([this](double s) { return integrand(s); }, edges_[i], th);
   }
 
-  double alpha_;
   Vec3 k_;
   std::vector<double> edges_, cumulative_;
 };
 
-const bool registered = register_case(
-    {"W3", "Steady state nonlinear zonal geostrophic flow with compact support", "",
-     [](const CaseOptions& o) -> std::unique_ptr<Case> {
-       reject_perturbed(o, "W3");
-       return std::make_unique<CompactZonalFlow>(checked_alpha(o, "W3", pi / 3));
-     }});
+const bool registered = register_case("W3", [](const CatalogEntry& entry, const CaseOptions& o) -> std::unique_ptr<Case> {
+  reject_perturbed(o, entry);
+  return std::make_unique<CompactZonalFlow>(entry, checked_alpha(o, entry));
+});
 
 } // namespace
 } // namespace sphsw

@@ -14,13 +14,9 @@ constexpr double pi = std::numbers::pi;
 
 class FlowOverMountain final : public Case {
 public:
-  std::string id() const override { return "W5"; }
-  std::string title() const override { return "Zonal flow over an isolated mountain"; }
-  std::string source() const override { return "Williamson et al. 1992, J. Comput. Phys. 102, sec. 3 case 5"; }
-  PhysicsTerms terms() const override { return {true, true, true}; }
-  std::map<std::string, double> parameters() const override {
-    return {{"alpha", 0.0}, {"u0", u0}, {"h0", h0}, {"hs0", hs0}, {"R", R}};
-  }
+  explicit FlowOverMountain(const CatalogEntry& entry)
+      : Case(entry, {}), u0(parameter("u0")), h0(parameter("h0")), hs0(parameter("hs0")), R(parameter("R")) {}
+
   Vec3 rotation_vector() const override { return {0, 0, earth::rotation_rate}; }
 
   double topography(const Vec3& X) const override {
@@ -38,19 +34,17 @@ public:
     return (u0 / earth::radius) * Vec3(0, 0, 1).cross(X); // u = u0 cos(theta)
   }
 
-  double default_days() const override { return 15; }
-  std::vector<double> default_output_days() const override { return {5, 10, 15}; }
-
-  static constexpr double u0 = 20.0, h0 = 5960.0, hs0 = 2000.0, R = pi / 9;
+private:
+  // Wind u0 [m/s], free surface h0 and mountain height hs0 [m], mountain
+  // radius R = pi/9 [rad]: the catalog's [parameters].
+  const double u0, h0, hs0, R;
 };
 
-const bool registered = register_case({"W5", "Zonal flow over an isolated mountain", "",
-                                        [](const CaseOptions& o) -> std::unique_ptr<Case> {
-                                          reject_perturbed(o, "W5");
-                                          if (o.alpha && *o.alpha != 0.0)
-                                            throw std::invalid_argument("case W5 is defined for alpha = 0 only");
-                                          return std::make_unique<FlowOverMountain>();
-                                        }});
+const bool registered = register_case("W5", [](const CatalogEntry& entry, const CaseOptions& o) -> std::unique_ptr<Case> {
+  reject_perturbed(o, entry);
+  require_zero_alpha(o, entry);
+  return std::make_unique<FlowOverMountain>(entry);
+});
 
 } // namespace
 } // namespace sphsw

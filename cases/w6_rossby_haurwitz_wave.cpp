@@ -11,13 +11,9 @@ namespace {
 
 class RossbyHaurwitzWave final : public Case {
 public:
-  std::string id() const override { return "W6"; }
-  std::string title() const override { return "Rossby-Haurwitz wave, wavenumber 4"; }
-  std::string source() const override { return "Williamson et al. 1992, J. Comput. Phys. 102, sec. 3 case 6"; }
-  PhysicsTerms terms() const override { return {true, true, false}; }
-  std::map<std::string, double> parameters() const override {
-    return {{"alpha", 0.0}, {"omega", omega}, {"K", K}, {"R", R}, {"h0", h0}};
-  }
+  explicit RossbyHaurwitzWave(const CatalogEntry& entry)
+      : Case(entry, {}), omega(parameter("omega")), K(parameter("K")), R(parameter("R")), h0(parameter("h0")) {}
+
   Vec3 rotation_vector() const override { return {0, 0, earth::rotation_rate}; }
 
   double depth(const Vec3& X) const override {
@@ -40,19 +36,16 @@ public:
     return tangent_wind(X, u, v);
   }
 
-  double default_days() const override { return 14; }
-  std::vector<double> default_output_days() const override { return {7, 14}; }
-
-  static constexpr double omega = 7.848e-6, K = 7.848e-6, R = 4.0, h0 = 8000.0;
+private:
+  // omega, K [1/s], wavenumber R, h0 [m]: the catalog's [parameters].
+  const double omega, K, R, h0;
 };
 
-const bool registered = register_case({"W6", "Rossby-Haurwitz wave, wavenumber 4", "",
-                                        [](const CaseOptions& o) -> std::unique_ptr<Case> {
-                                          reject_perturbed(o, "W6");
-                                          if (o.alpha && *o.alpha != 0.0)
-                                            throw std::invalid_argument("case W6 is defined for alpha = 0 only");
-                                          return std::make_unique<RossbyHaurwitzWave>();
-                                        }});
+const bool registered = register_case("W6", [](const CatalogEntry& entry, const CaseOptions& o) -> std::unique_ptr<Case> {
+  reject_perturbed(o, entry);
+  require_zero_alpha(o, entry);
+  return std::make_unique<RossbyHaurwitzWave>(entry);
+});
 
 } // namespace
 } // namespace sphsw

@@ -8,7 +8,6 @@ add_library(sphsw_solver STATIC
   reproducible_sum.cpp
   neighbour_list.cpp
   particles.cpp
-  sph_scheme.cpp
   pair_interactions.cpp
   mass_fit.cpp
   diagnostics.cpp
@@ -16,6 +15,7 @@ add_library(sphsw_solver STATIC
   grid_interpolation.cpp
   run_recorder.cpp
   restart_file.cpp
+  run_settings.cpp
   run_driver.cpp)
 target_include_directories(sphsw_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sphsw_solver PUBLIC sphsw_cases sphsw_format Eigen3::Eigen MPI::MPI_C)

@@ -6,16 +6,6 @@
 
 namespace sphsw {
 
-KernelShape kernel_shape_from_name(const std::string& name) {
-  if (name == "wendland-c2") return KernelShape::wendland_c2;
-  if (name == "wendland-c4") return KernelShape::wendland_c4;
-  throw std::invalid_argument("unknown kernel '" + name + "' (known: wendland-c2, wendland-c4)");
-}
-
-std::string kernel_name(KernelShape shape) {
-  return shape == KernelShape::wendland_c2 ? "wendland-c2" : "wendland-c4";
-}
-
 namespace {
 // Gauss-Legendre nodes and weights on [-1, 1] by Newton iteration on P_n.
 void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {

@@ -8,6 +8,8 @@
 // smooth integrand.
 #pragma once
 
+#include "solver/names.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -16,8 +18,8 @@ namespace sphsw {
 
 enum class KernelShape { wendland_c2, wendland_c4 };
 
-KernelShape kernel_shape_from_name(const std::string& name);
-std::string kernel_name(KernelShape shape);
+inline const Names<KernelShape> kernel_shapes{"kernel", {{KernelShape::wendland_c2, "wendland-c2"},
+                                                         {KernelShape::wendland_c4, "wendland-c4"}}};
 
 class SphericalKernel {
 public:

@@ -11,21 +11,6 @@
 
 namespace sphsw {
 
-PointSetKind point_set_kind_from_name(const std::string& name) {
-  if (name == "auto") return PointSetKind::automatic;
-  if (name == "icosahedral") return PointSetKind::icosahedral;
-  if (name == "fibonacci") return PointSetKind::fibonacci;
-  throw std::invalid_argument("unknown particle set '" + name + "' (known: auto, icosahedral, fibonacci)");
-}
-
-std::string point_set_name(PointSetKind kind) {
-  switch (kind) {
-  case PointSetKind::icosahedral: return "icosahedral";
-  case PointSetKind::fibonacci: return "fibonacci";
-  default: return "auto";
-  }
-}
-
 bool is_icosahedral_count(std::size_t n, int* refinements) {
   if (n < 12 || (n - 2) % 10 != 0) return false;
   std::size_t m = (n - 2) / 10;

@@ -1,6 +1,8 @@
 // Quasi-uniform point sets on the unit sphere.
 #pragma once
 
+#include "solver/names.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
@@ -12,8 +14,9 @@ using Vec3 = Eigen::Vector3d;
 
 enum class PointSetKind { automatic, icosahedral, fibonacci };
 
-PointSetKind point_set_kind_from_name(const std::string& name);
-std::string point_set_name(PointSetKind kind);
+inline const Names<PointSetKind> point_set_kinds{"particle set", {{PointSetKind::automatic, "auto"},
+                                                                 {PointSetKind::icosahedral, "icosahedral"},
+                                                                 {PointSetKind::fibonacci, "fibonacci"}}};
 
 // Vertices of the icosahedron refined k times by edge bisection and projected
 // to the sphere: N = 10 * 4^k + 2 points, one at each pole.

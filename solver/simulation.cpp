@@ -2,6 +2,7 @@
 
 #include "solver/geometry.hpp"
 #include "solver/neighbour_grid.hpp"
+#include "solver/run_settings.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,13 +16,7 @@ Simulation::Simulation(const Case& c, SimulationSettings s)
     : case_(c), settings_(s), terms_(c.terms()), omega_(c.rotation_vector()),
       radius_(earth::radius), gravity_(earth::gravity),
       exchange_(std::make_unique<ParticleExchange>(s.communicator)) {
-  if (s.particles < 642)
-    throw std::invalid_argument("at least 642 particles are needed, got " + std::to_string(s.particles));
-  if (!(s.cfl > 0 && s.cfl <= 2)) throw std::invalid_argument("--cfl must lie in (0, 2]");
-  if (!(s.scheme.eta >= 0.8 && s.scheme.eta <= 6)) throw std::invalid_argument("--eta must lie in [0.8, 6]");
-  if (s.scheme.viscosity_alpha < 0 || s.scheme.viscosity_beta < 0)
-    throw std::invalid_argument("viscosity coefficients must be >= 0");
-  if (!(s.scheme.skin >= 0 && s.scheme.skin <= 1)) throw std::invalid_argument("--skin must lie in [0, 1]");
+  check_settings(s); // the option table's ranges (run_settings.hpp)
   const double spacing = radius_ * std::sqrt(4 * std::numbers::pi / static_cast<double>(s.particles));
   spacing_ = spacing;
   H_ = s.scheme.eta * spacing;

@@ -1,9 +1,11 @@
-// The named numerical choices of the SPH discretisation. Each is a CLI
-// option, so a campaign can compare them (method.md: "each is a named,
-// documented option").
+// The named numerical choices of the SPH discretisation and their defaults
+// (the member initialisers below are the only defaults). Each is an option
+// of the option table (solver/run_settings.hpp), so a campaign can compare
+// them: each is a named, documented option (docs/method.md).
 #pragma once
 
 #include "solver/kernel.hpp"
+#include "solver/names.hpp"
 
 #include <string>
 
@@ -21,8 +23,8 @@ enum class PressureGradient {
   corrected,
 };
 
-PressureGradient pressure_gradient_from_name(const std::string& name);
-std::string pressure_gradient_name(PressureGradient g);
+inline const Names<PressureGradient> pressure_gradients{"pressure gradient", {{PressureGradient::symmetric, "symmetric"},
+                                                                             {PressureGradient::corrected, "corrected"}}};
 
 // What limits the artificial viscosity to where it is needed.
 enum class ViscositySwitch {
@@ -39,8 +41,10 @@ enum class ViscositySwitch {
   reconstruction,
 };
 
-ViscositySwitch viscosity_switch_from_name(const std::string& name);
-std::string viscosity_switch_name(ViscositySwitch v);
+inline const Names<ViscositySwitch> viscosity_switches{"viscosity switch",
+                                                      {{ViscositySwitch::reconstruction, "reconstruction"},
+                                                       {ViscositySwitch::balsara, "balsara"},
+                                                       {ViscositySwitch::none, "none"}}};
 
 struct SchemeOptions {
   KernelShape kernel = KernelShape::wendland_c2;

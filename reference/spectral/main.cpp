@@ -2,10 +2,13 @@
 //
 //   sphsw-spectral run --case W5 --truncation 213 --days 15 --out w5.nc
 //
-// writes a field file of spec/formats.md (h, u, v, zeta and hs where the
-// case has topography) on the 1-degree grid at the output days.
+// writes a field file of docs/file_contract.md (h, u, v, zeta and hs where
+// the case has topography) on the 1-degree grid at the output days. It runs
+// the cases whose catalog entry has a [spectral] table, with the default
+// dissipation that table names.
 #include "reference/format/field_file.hpp"
 #include "reference/format/provenance.hpp"
+#include "reference/format/run_attributes.hpp"
 #include "cases/registry.hpp"
 #include "reference/spectral/spectral_model.hpp"
 
@@ -28,7 +31,7 @@ struct RunOptions {
   double days = -1, dt = 0;
   std::vector<double> output_days;
   std::optional<double> alpha, hyperdiffusion, diffusion;
-  std::optional<int> perturbed;
+  bool perturbed = false;
   bool no_dissipation = false;
   double asselin = 0.0, williams_alpha = 1.0;
   std::string scheme = "si-leapfrog";
@@ -50,12 +53,11 @@ int run(const RunOptions& o, int argc, char** argv) {
   omp_set_num_threads(o.threads);
   CaseOptions case_options;
   case_options.alpha = o.alpha;
-  if (o.perturbed) {
-    if (*o.perturbed != 0 && *o.perturbed != 1) throw std::invalid_argument("--perturbed takes 0 or 1");
-    case_options.perturbed = *o.perturbed == 1;
-  }
+  if (o.perturbed) case_options.perturbed = true;
   const auto c = make_case(o.case_id, case_options);
-  if (!c->terms().momentum) throw std::invalid_argument("case " + c->id() + " is advection only; the spectral model solves the full equations");
+  if (!c->catalog().spectral.supported)
+    throw std::invalid_argument("case " + c->id() + " is not one the spectral model runs (its catalog file " +
+                                c->catalog().file + " has no [spectral] table)");
 
   const double days = o.days >= 0 ? o.days : c->default_days();
   std::vector<double> output_days = o.output_days.empty() ? c->default_output_days() : o.output_days;
@@ -130,18 +132,13 @@ int run(const RunOptions& o, int argc, char** argv) {
   }
 
   auto& a = file.attributes;
-  a.text["case"] = c->id();
-  a.text["title"] = c->title();
-  a.text["source"] = c->source();
-  for (const auto& [k, val] : c->parameters()) a.numbers[k] = val;
-  a.text["method"] = "spectral";
-  a.text["resolution"] = "T" + std::to_string(o.truncation);
+  format::add_identity(a, {c->title(), c->source(), c->id(), c->parameters(), "spectral", "T" + std::to_string(o.truncation)});
+  format::add_run_end(a, output_days.back(), model.steps_taken()); // the model integrates to its last output day
   a.numbers["truncation"] = o.truncation;
   a.text["truncation_type"] = "triangular";
   a.text["transform_grid"] = "Gaussian " + std::to_string(model.grid().nlon) + " x " +
                              std::to_string(model.grid().nrings()) + " (lon x lat)";
   a.numbers["dt"] = dt;
-  a.numbers["steps"] = static_cast<double>(model.steps_taken());
   a.text["time_scheme"] = scheme_name(config.scheme);
   const bool leapfrog = config.scheme == TimeScheme::semi_implicit_leapfrog;
   if (leapfrog) {
@@ -175,15 +172,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   RunOptions o;
   auto* r = app.add_subcommand("run", "integrate a case and write a field file on the 1-degree grid");
-  r->add_option("--case", o.case_id, "case id (W2, W5, W6, GAL, LSB)")->required();
+  r->add_option("--case", o.case_id, "case id: a catalog case with a [spectral] table (sphsw cases)")->required();
   r->add_option("--truncation,-T", o.truncation, "triangular truncation T")->check(CLI::Range(1, 2000));
   r->add_option("--days", o.days, "days to integrate (default: the case's)");
   r->add_option("--out", o.out, "output field file (netCDF)")->required();
   r->add_option("--output-days", o.output_days, "output days, comma separated (default: the case's, or --days)")
       ->delimiter(',');
   r->add_option("--dt", o.dt, "time step [s] (default from T and the initial wind)")->check(CLI::PositiveNumber);
-  r->add_option("--alpha", o.alpha, "rotation angle [rad] (W2)");
-  r->add_option("--perturbed", o.perturbed, "GAL: 1 with the perturbation, 0 the balanced jet");
+  r->add_option("--alpha", o.alpha, "rotation angle [rad] (W2, LSB)");
+  r->add_flag("--perturbed", o.perturbed, "perturbed variant (GAL), as sphsw run --perturbed");
   r->add_option("--hyperdiffusion", o.hyperdiffusion, "del^4 coefficient K4 [m^4/s]");
   r->add_option("--diffusion", o.diffusion, "del^2 coefficient nu [m^2/s]");
   r->add_flag("--no-dissipation", o.no_dissipation, "no dissipation at all");

@@ -11,9 +11,10 @@
 namespace sphsw::spectral {
 
 Dissipation default_dissipation(const Case& c, int truncation) {
-  const std::string id = c.id();
-  if (id == "W5" || id == "W6") return Dissipation::hyperdiffusion(Dissipation::stswm_hyperdiffusion(truncation));
-  if (id == "GAL") return Dissipation::laplacian(1e5);
+  const CatalogSpectral& s = c.catalog().spectral;
+  if (s.dissipation == "stswm-hyperdiffusion")
+    return Dissipation::hyperdiffusion(Dissipation::stswm_hyperdiffusion(truncation));
+  if (s.dissipation == "diffusion") return Dissipation::laplacian(s.coefficient);
   return Dissipation::none();
 }
 

@@ -32,9 +32,10 @@ struct ModelConfig {
 
 std::string scheme_name(TimeScheme s);
 
-// Dissipation the references use unless told otherwise: STSWM's del^4 for
-// W5 and W6, Galewsky's nu = 1e5 m^2/s Laplacian for GAL, none for the
-// cases with an exact solution (W2, LSB), where any would be an error.
+// Dissipation the references use unless told otherwise: the case's catalog
+// [spectral] table says which (STSWM's del^4 for W5 and W6, Galewsky's
+// nu = 1e5 m^2/s Laplacian for GAL, none for the cases with an exact
+// solution, W2 and LSB, where any would be an error).
 Dissipation default_dissipation(const Case& c, int truncation);
 
 // A time step rounded down to a divisor of one day, so that every

@@ -1,6 +1,6 @@
 // sphsw cases: the catalog (cases/*.toml) as a table, or as JSON for
-// machines: id, title, source, reference kind, variants, run length, ladder,
-// and, for a case that cannot be run, why.
+// machines: every field of every entry as cases/catalog.cpp reads it (the
+// validation layer's one way to the catalog; docs/cases.md lists the keys).
 #include "solver/cli/commands.hpp"
 
 #include "cases/catalog.hpp"
@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <variant>
 
 namespace sphsw::cli {
 
@@ -59,17 +60,25 @@ std::string to_json(const std::vector<CatalogEntry>& catalog) {
   for (std::size_t i = 0; i < catalog.size(); ++i) {
     const auto& c = catalog[i];
     o << "  {\"id\": " << json_string(c.id) << ", \"title\": " << json_string(c.title)
-      << ", \"source\": " << json_string(c.source) << ",\n   \"reference\": " << json_string(reference_kind_name(c.reference))
+      << ", \"source\": " << json_string(c.source) << ", \"file\": " << json_string(c.file)
+      << ",\n   \"reference\": " << json_string(reference_kind_name(c.reference))
       << ", \"available\": " << (c.available() ? "true" : "false");
     if (!c.available()) o << ", \"reason\": " << json_string(c.unavailable_reason);
     o << ",\n   \"physics\": {\"momentum\": " << (c.terms.momentum ? "true" : "false")
       << ", \"coriolis\": " << (c.terms.coriolis ? "true" : "false")
       << ", \"topography\": " << (c.terms.topography ? "true" : "false") << "}";
+    o << ",\n   \"parameters\": {";
+    bool first_parameter = true;
+    for (const auto& [k, v] : c.parameters) {
+      o << (first_parameter ? "" : ", ") << json_string(k) << ": " << json_number(v);
+      first_parameter = false;
+    }
+    o << "}";
     o << ",\n   \"days\": " << json_number(c.days)
       << ", \"output_days\": " << json_array(c.output_days, json_number)
       << ", \"ladder\": " << json_array(c.ladder, [](std::size_t n) { return std::to_string(n); });
     o << ",\n   \"variants\": " << json_array(c.variants, [](const CatalogVariant& v) {
-      std::string s = "{\"name\": " + json_string(v.name);
+      std::string s = "{\"name\": " + json_string(v.name) + ", \"slug\": " + json_string(v.slug());
       if (v.options.alpha) s += ", \"alpha\": " + json_number(*v.options.alpha);
       if (v.options.perturbed) s += std::string(", \"perturbed\": ") + (*v.options.perturbed ? "true" : "false");
       s += ", \"days\": " + json_number(v.days) + ", \"output_days\": " + json_array(v.output_days, json_number);
@@ -90,10 +99,17 @@ std::string to_json(const std::vector<CatalogEntry>& catalog) {
     o << "},\n   \"solver\": {";
     first = true;
     for (const auto& [k, v] : c.solver_options) {
-      o << (first ? "" : ", ") << json_string(k) << ": " << json_number(v);
+      o << (first ? "" : ", ") << json_string(k) << ": "
+        << (std::holds_alternative<double>(v) ? json_number(std::get<double>(v)) : json_string(std::get<std::string>(v)));
       first = false;
     }
-    o << "}}" << (i + 1 < catalog.size() ? "," : "") << "\n";
+    o << "},\n   \"spectral\": ";
+    if (c.spectral.supported)
+      o << "{\"dissipation\": " << json_string(c.spectral.dissipation)
+        << ", \"coefficient\": " << json_number(c.spectral.coefficient) << "}";
+    else
+      o << "null";
+    o << "}" << (i + 1 < catalog.size() ? "," : "") << "\n";
   }
   o << "]\n";
   return o.str();

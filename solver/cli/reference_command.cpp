@@ -4,6 +4,7 @@
 
 #include "reference/format/field_file.hpp"
 #include "reference/format/provenance.hpp"
+#include "reference/format/run_attributes.hpp"
 #include "cases/registry.hpp"
 
 #include <algorithm>
@@ -66,13 +67,8 @@ int write_reference(const ReferenceOptions& o, int argc, const char* const* argv
     file.variables.push_back(hs);
   }
   auto& at = file.attributes;
-  at.text["title"] = "sphsw analytic reference: " + c->title();
-  at.text["source"] = c->source();
-  at.text["case"] = c->id();
-  for (const auto& [k, val] : c->parameters()) at.numbers[k] = val;
-  if (c->id() == "GAL") at.numbers["perturbed"] = o.perturbed ? 1 : 0;
-  at.text["method"] = "analytic";
-  at.text["resolution"] = "exact";
+  format::add_identity(at, {"sphsw analytic reference: " + c->title(), c->source(), c->id(), c->parameters(),
+                            "analytic", "exact"});
   at.text["dissipation"] = "none";
   provenance.add_to(at);
   format::write_field_file(o.out, file);
@@ -84,7 +80,7 @@ int write_reference(const ReferenceOptions& o, int argc, const char* const* argv
 Command add_reference_command(CLI::App& app, int argc, const char* const* argv) {
   auto o = std::make_shared<ReferenceOptions>();
   auto* sub = app.add_subcommand("reference", "Write a case's analytic reference field file on the 1-degree grid.");
-  sub->add_option("--case", o->case_id, "Case id with an exact solution (W1, W2, W3, LSB, GAL unperturbed)")->required();
+  sub->add_option("--case", o->case_id, "Case id of a case with an exact solution (reference kind analytic in the catalog)")->required();
   sub->add_option("--alpha", o->alpha, "Rotation angle alpha [rad]");
   sub->add_flag("--perturbed", o->perturbed, "Perturbed variant (GAL)");
   sub->add_option("--output-days", o->output_days, "Comma-separated days (default: the case's output days)");

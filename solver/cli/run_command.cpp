@@ -1,12 +1,17 @@
-// sphsw run: one case from particles to a run file.
+// sphsw run: one case from particles to a run file, in four steps: resolve
+// (the case, and the settings from the option table: defaults, the
+// catalog's [solver] table or the restart file, the command line), check
+// (run length, output days, output path), run (the simulation and its
+// driver) and record (the run file's attributes and the file).
 #include "solver/cli/commands.hpp"
 
-#include "cases/catalog.hpp"
+#include "cases/registry.hpp"
 #include "reference/format/field_file.hpp"
 #include "reference/format/provenance.hpp"
-#include "cases/registry.hpp"
+#include "reference/format/run_attributes.hpp"
 #include "solver/restart_file.hpp"
 #include "solver/run_driver.hpp"
+#include "solver/run_settings.hpp"
 
 #include <mpi.h>
 #include <unistd.h>
@@ -48,74 +53,122 @@ bool& in_collective_phase() {
 
 namespace {
 
-struct RunOptions {
-  std::string case_id, out, output_days, kernel = "wendland-c2", gradient = "corrected", point_set = "auto";
-  std::optional<double> alpha;
-  bool perturbed = false;
-  std::size_t particles = 10242;
-  double days = 0;
-  bool days_given = false;
-  std::set<std::string> given; // options set on the command line (filled before run())
-  double cfl = 0.4, eta = 1.5, viscosity = 1.0, viscosity_beta = 0.0, skin = 0.3, contact = 0.0, contact_strength = 1.0;
-  int diagnostics_every = 10;
-  bool quiet = false;
-  std::string viscosity_switch = "reconstruction";
-  std::string restart; // run file to continue from
-  int rebalance_every = 10;
+// What the command line asks for; the settings are given as text by option
+// name (setting_options()).
+struct RunRequest {
+  std::string case_id, out, output_days, restart;
+  std::optional<double> alpha, days;
+  bool perturbed = false, quiet = false;
+  std::map<std::string, std::string> given;
 };
 
-// A restarted run continues the same run: its case and scheme come from the
-// restart file's attributes, and an option given on the command line must
-// agree with them (otherwise it would not be the run it continues).
-void take_from_restart(RunOptions& o, const format::Attributes& a, const std::string& path) {
-  auto text = [&](const char* name) -> std::string {
-    const auto it = a.text.find(name);
-    if (it == a.text.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + name + "'");
-    return it->second;
-  };
-  auto number = [&](const char* name) -> double {
-    const auto it = a.numbers.find(name);
-    if (it == a.numbers.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + name + "'");
-    return it->second;
-  };
-  if (text("method") != "sph") throw std::runtime_error("cannot restart from '" + path + "': not an SPH run file");
-  auto agree = [&](const std::string& option, auto& field, const auto& value) {
-    if (o.given.count(option) && !(field == value))
-      throw std::invalid_argument("--" + option + " differs from the restart file's value; a restarted run keeps "
-                                  "the case and scheme of the run it continues");
-    field = value;
-  };
-  std::string case_id = text("case");
-  if (o.given.count("case")) {
-    std::string given = o.case_id;
+// The run the request resolves to.
+struct ResolvedRun {
+  std::unique_ptr<Case> test_case;
+  RunSettings settings;
+  std::optional<RestartFile> restart;
+  double start_day = 0, days = 0;
+  std::vector<double> output_days;
+  std::string catalog_note; // the catalog's [solver] settings applied, if any
+};
+
+// A restarted run continues the same run: its case and variant come from the
+// restart file's attributes, and --case, --alpha or --perturbed given on the
+// command line must agree with them (otherwise it would not be the run it
+// continues). Its settings come from the file likewise (restore_settings).
+CaseOptions case_from_restart(const RunRequest& r, const format::Attributes& a, std::string& case_id) {
+  const auto c = a.text.find("case");
+  const auto m = a.text.find("method");
+  if (c == a.text.end() || m == a.text.end())
+    throw std::runtime_error("cannot restart from '" + r.restart + "': no attribute '" +
+                             (c == a.text.end() ? "case" : "method") + "'");
+  if (m->second != "sph") throw std::runtime_error("cannot restart from '" + r.restart + "': not an SPH run file");
+  case_id = c->second;
+  if (!r.case_id.empty()) {
+    std::string given = r.case_id;
     for (auto& ch : given) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     if (given != case_id) throw std::invalid_argument("--case differs from the restart file's case " + case_id);
   }
-  o.case_id = case_id;
-  if (a.numbers.count("alpha") && case_id != "GAL") {
-    std::optional<double> alpha = number("alpha");
-    agree("alpha", o.alpha, alpha);
+  CaseOptions o;
+  if (const auto it = a.numbers.find("alpha"); it != a.numbers.end()) o.alpha = it->second;
+  if (const auto it = a.numbers.find("perturbed"); it != a.numbers.end()) o.perturbed = it->second != 0;
+  auto differs = [](const char* option) {
+    return std::invalid_argument(std::string("--") + option + " differs from the restart file's value; a restarted "
+                                 "run keeps the case and scheme of the run it continues");
+  };
+  if (r.alpha && r.alpha != o.alpha) throw differs("alpha");
+  if (r.perturbed && o.perturbed != true) throw differs("perturbed");
+  return o;
+}
+
+ResolvedRun resolve(const RunRequest& r) {
+  ResolvedRun run;
+  std::map<std::string, SettingValue> given;
+  std::set<std::string> given_names;
+  for (const auto& [name, text] : r.given) {
+    given[name] = find_setting_option(name)->parse(text);
+    given_names.insert(name);
   }
-  if (case_id == "GAL") {
-    const bool perturbed = number("perturbed") != 0;
-    agree("perturbed", o.perturbed, perturbed);
+  CaseOptions options;
+  std::string case_id = r.case_id;
+  if (!r.restart.empty()) {
+    run.restart = read_restart(r.restart);
+    options = case_from_restart(r, run.restart->attributes, case_id);
+    restore_settings(run.settings, run.restart->attributes, r.restart, given);
+    run.start_day = run.restart->state.time / earth::day;
+  } else if (case_id.empty()) {
+    throw std::invalid_argument("--case is required (or --restart RUN.nc)");
+  } else {
+    options.alpha = r.alpha;
+    if (r.perturbed) options.perturbed = true;
   }
-  agree("particles", o.particles, static_cast<std::size_t>(number("particles")));
-  agree("particle-set", o.point_set, text("particle_set"));
-  agree("kernel", o.kernel, text("kernel"));
-  agree("eta", o.eta, number("eta"));
-  agree("gradient", o.gradient, text("pressure_gradient"));
-  agree("viscosity", o.viscosity, number("viscosity_alpha"));
-  agree("viscosity-beta", o.viscosity_beta, number("viscosity_beta"));
-  agree("viscosity-switch", o.viscosity_switch, text("viscosity_switch"));
-  agree("contact-radius", o.contact, number("contact_radius"));
-  agree("contact-strength", o.contact_strength, number("contact_strength"));
-  agree("cfl", o.cfl, number("cfl"));
-  agree("skin", o.skin, number("skin"));
-  agree("diagnostics-every", o.diagnostics_every, static_cast<int>(number("diagnostics_every")));
-  // Every option is now fixed by the file: the catalog's [solver] table
-  // (already applied when the file was written) must not override it.
-  for (const char* k : {"eta", "cfl", "viscosity", "viscosity-beta", "skin"}) o.given.insert(k);
+  run.test_case = make_case(case_id, options);
+  // The catalog's per-case solver settings (the [solver] table of its TOML
+  // file) replace the solver's defaults, the command line overrides both; a
+  // restart has them from its file already.
+  if (!run.restart) run.catalog_note = apply_catalog_settings(run.settings, run.test_case->catalog(), given_names);
+  for (const auto& [name, value] : given) find_setting_option(name)->set(run.settings, value);
+
+  run.days = r.days ? *r.days : run.test_case->default_days();
+  if (!r.output_days.empty()) {
+    run.output_days = parse_number_list(r.output_days, "--output-days");
+  } else {
+    for (double d : run.test_case->default_output_days())
+      if (d < run.days && d > run.start_day) run.output_days.push_back(d);
+  }
+  return run;
+}
+
+// The checks before anything is computed: run length, output days, and that
+// the output can be written (by the root rank, which writes; every rank
+// learns the verdict).
+void check(ResolvedRun& run, const RunRequest& r, int rank) {
+  const double days = run.days;
+  if (!(days > 0) || !std::isfinite(days)) throw std::invalid_argument("--days must be positive");
+  if (run.restart && !(days > run.start_day))
+    throw std::invalid_argument("--days (the day the run ends, counted from the case's start) must exceed the "
+                                "restart file's last day " + std::to_string(run.start_day));
+  auto& output_days = run.output_days;
+  for (double d : output_days)
+    if (!(d > run.start_day && d <= days * (1 + 1e-12)))
+      throw std::invalid_argument(run.restart ? "--output-days must lie in (restart day, --days]"
+                                              : "--output-days must lie in (0, --days]");
+  if (std::find(output_days.begin(), output_days.end(), days) == output_days.end()) output_days.push_back(days);
+  std::sort(output_days.begin(), output_days.end());
+  output_days.erase(std::unique(output_days.begin(), output_days.end()), output_days.end());
+  std::string problem;
+  if (rank == 0) {
+    try {
+      format::check_writable(r.out);
+    } catch (const std::exception& e) {
+      problem = e.what();
+    }
+  }
+  int length = static_cast<int>(problem.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  problem.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(problem.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+  if (!problem.empty()) throw std::runtime_error(problem);
 }
 
 std::string format_duration(double seconds) {
@@ -168,112 +221,32 @@ void add_parallel_figures(const Simulation& sim, const RunSummary& summary, form
     }
 }
 
-int run(RunOptions o, int argc, const char* const* argv) {
-  int rank = 0, ranks = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  format::Provenance provenance(argc, argv, ranks);
-  std::optional<RestartFile> restart;
-  if (!o.restart.empty()) {
-    restart = read_restart(o.restart);
-    take_from_restart(o, restart->attributes, o.restart);
-  } else if (o.case_id.empty()) {
-    throw std::invalid_argument("--case is required (or --restart RUN.nc)");
-  }
-  const double start_day = restart ? restart->state.time / earth::day : 0.0;
-  CaseOptions co;
-  co.alpha = o.alpha;
-  if (o.perturbed) co.perturbed = true;
-  const auto test_case = make_case(o.case_id, co);
-  const double days = o.days_given ? o.days : test_case->default_days();
-  // The catalog's per-case solver settings (the [solver] table of its TOML
-  // file) replace the solver's defaults; the command line overrides both.
-  RunOptions settings = o;
-  std::string catalog_note;
-  for (const auto& entry : load_catalog())
-    if (entry.id == test_case->id())
-      for (const auto& [key, value] : entry.solver_options) {
-        if (o.given.count(key)) continue;
-        if (key == "eta") settings.eta = value;
-        else if (key == "cfl") settings.cfl = value;
-        else if (key == "viscosity") settings.viscosity = value;
-        else if (key == "viscosity-beta") settings.viscosity_beta = value;
-        else if (key == "skin") settings.skin = value;
-        else throw std::runtime_error(entry.file + ": [solver] " + key + " is not a run option");
-        catalog_note += (catalog_note.empty() ? "" : ", ") + key + " = " + std::to_string(value);
-      }
-  if (!(days > 0) || !std::isfinite(days)) throw std::invalid_argument("--days must be positive");
-  if (restart && !(days > start_day))
-    throw std::invalid_argument("--days (the day the run ends, counted from the case's start) must exceed the "
-                                "restart file's last day " + std::to_string(start_day));
-  std::vector<double> output_days;
-  if (!o.output_days.empty()) {
-    output_days = parse_number_list(o.output_days, "--output-days");
-  } else {
-    for (double d : test_case->default_output_days())
-      if (d < days && d > start_day) output_days.push_back(d);
-  }
-  for (double d : output_days)
-    if (!(d > start_day && d <= days * (1 + 1e-12)))
-      throw std::invalid_argument(restart ? "--output-days must lie in (restart day, --days]"
-                                          : "--output-days must lie in (0, --days]");
-  if (std::find(output_days.begin(), output_days.end(), days) == output_days.end()) output_days.push_back(days);
-  std::sort(output_days.begin(), output_days.end());
-  output_days.erase(std::unique(output_days.begin(), output_days.end()), output_days.end());
-  if (o.diagnostics_every < 1) throw std::invalid_argument("--diagnostics-every must be >= 1");
-  if (o.rebalance_every < 0) throw std::invalid_argument("--rebalance-every must be >= 0");
-  {
-    // The root rank writes; it checks, and every rank learns the verdict.
-    std::string problem;
-    if (rank == 0) {
-      try {
-        format::check_writable(o.out);
-      } catch (const std::exception& e) {
-        problem = e.what();
-      }
-    }
-    int length = static_cast<int>(problem.size());
-    MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    problem.resize(static_cast<std::size_t>(length));
-    MPI_Bcast(problem.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
-    if (!problem.empty()) throw std::runtime_error(problem);
-  }
+struct RunOutcome {
+  RunSummary summary;
+  InitialisationReport init;
+  double end_day = 0;
+};
 
-  SimulationSettings s;
-  s.particles = settings.particles;
-  s.point_set = point_set_kind_from_name(settings.point_set);
-  s.cfl = settings.cfl;
-  s.scheme.kernel = kernel_shape_from_name(settings.kernel);
-  s.scheme.eta = settings.eta;
-  s.scheme.gradient = pressure_gradient_from_name(settings.gradient);
-  s.scheme.viscosity_alpha = settings.viscosity;
-  s.scheme.viscosity_beta = settings.viscosity_beta;
-  s.scheme.skin = settings.skin;
-  s.scheme.viscosity_switch = viscosity_switch_from_name(settings.viscosity_switch);
-  s.scheme.contact_radius = settings.contact;
-  s.scheme.contact_strength = settings.contact_strength;
-  s.communicator = MPI_COMM_WORLD;
-  s.rebalance_every = o.rebalance_every;
-  in_collective_phase() = ranks > 1;
-  Simulation sim(*test_case, s);
-  const InitialisationReport init = restart ? sim.initialise(restart->state) : sim.initialise();
-  if (restart) restart->state = ParticleSnapshot{}; // the particles are the simulation's now
-  const bool talk = !o.quiet && rank == 0;
-  if (talk && restart)
-    std::fprintf(stderr, "sphsw: restart from %s at day %g (step %ld)\n", o.restart.c_str(), start_day, sim.steps());
+// The simulation from its initial state (or the restart's) to the last
+// output day, with progress on stderr.
+RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk, const std::string& restart) {
+  RunOutcome out;
+  out.init = run.restart ? sim.initialise(run.restart->state) : sim.initialise();
+  if (run.restart) run.restart->state = ParticleSnapshot{}; // the particles are the simulation's now
+  const SimulationSettings& s = run.settings.simulation;
+  if (talk && run.restart)
+    std::fprintf(stderr, "sphsw: restart from %s at day %g (step %ld)\n", restart.c_str(), run.start_day, sim.steps());
   if (talk) {
     std::fprintf(stderr,
                  "sphsw: %s, N = %zu (%s), H = %.1f km, %.1f neighbours, spacing min/mean %.3f, "
                  "mass fit: %d iterations, depth error %.2e, %d rank(s)\n",
-                 test_case->label().c_str(), sim.global_particles(), point_set_name(s.point_set).c_str(),
-                 init.smoothing_length / 1e3, init.mean_neighbours, init.point_quality.ratio(),
-                 init.mass_fit.iterations, init.mass_fit.max_relative_error, ranks);
+                 run.test_case->label().c_str(), sim.global_particles(), point_set_kinds.name(s.point_set).c_str(),
+                 out.init.smoothing_length / 1e3, out.init.mean_neighbours, out.init.point_quality.ratio(),
+                 out.init.mass_fit.iterations, out.init.mass_fit.max_relative_error, sim.ranks());
   }
-
-  RunRecorder recorder(sim);
   RunSchedule schedule;
-  for (double d : output_days) schedule.output_times.push_back(d * earth::day);
-  schedule.diagnostics_every = o.diagnostics_every;
+  for (double d : run.output_days) schedule.output_times.push_back(d * earth::day);
+  schedule.diagnostics_every = run.settings.diagnostics_every;
   const bool terminal = ::isatty(STDERR_FILENO) && talk;
   const double end = schedule.output_times.back();
   const double t_start = sim.time();
@@ -290,94 +263,92 @@ int run(RunOptions o, int argc, const char* const* argv) {
                    steps, rate, format_duration(eta_s).c_str());
     }
   };
-  const RunSummary summary = drive(sim, recorder, schedule, progress);
+  out.summary = drive(sim, recorder, schedule, progress);
+  out.end_day = end / earth::day;
+  return out;
+}
 
+// The run file's attributes (docs/file_contract.md, "Run files").
+format::Attributes record(const ResolvedRun& run, const Simulation& sim, const RunOutcome& out,
+                          const std::string& restart) {
   format::Attributes a;
-  a.text["title"] = "sphsw run: " + test_case->title();
-  a.text["source"] = test_case->source();
-  a.text["case"] = test_case->id();
-  for (const auto& [k, v] : test_case->parameters()) a.numbers[k] = v;
-  if (test_case->id() == "GAL") a.numbers["perturbed"] = o.perturbed ? 1 : 0;
-  a.text["method"] = "sph";
-  a.text["resolution"] = "N" + std::to_string(sim.global_particles());
-  a.numbers["particles"] = static_cast<double>(sim.global_particles());
-  a.text["particle_set"] = point_set_name(s.point_set);
-  a.numbers["particle_spacing_min_over_mean"] = init.point_quality.ratio();
-  a.text["kernel"] = kernel_name(s.scheme.kernel);
-  a.numbers["eta"] = s.scheme.eta;
-  a.numbers["smoothing_length"] = init.smoothing_length;
-  a.numbers["mean_neighbours"] = init.mean_neighbours;
-  a.text["pressure_gradient"] = pressure_gradient_name(s.scheme.gradient);
-  a.numbers["viscosity_alpha"] = s.scheme.viscosity_alpha;
-  a.numbers["viscosity_beta"] = s.scheme.viscosity_beta;
-  a.text["viscosity_switch"] = viscosity_switch_name(s.scheme.viscosity_switch);
-  a.numbers["contact_radius"] = s.scheme.contact_radius;
-  a.numbers["contact_strength"] = s.scheme.contact_strength;
-  a.numbers["cfl"] = s.cfl;
-  a.numbers["skin"] = s.scheme.skin;
-  a.numbers["diagnostics_every"] = o.diagnostics_every;
-  if (restart) {
-    a.text["restart_from"] = o.restart;
-    a.numbers["restart_day"] = start_day;
+  const Case& c = *run.test_case;
+  format::add_identity(a, {"sphsw run: " + c.title(), c.source(), c.id(), c.parameters(), "sph",
+                           "N" + std::to_string(sim.global_particles())});
+  add_settings_attributes(run.settings, a);
+  a.numbers["particle_spacing_min_over_mean"] = out.init.point_quality.ratio();
+  a.numbers["smoothing_length"] = out.init.smoothing_length;
+  a.numbers["mean_neighbours"] = out.init.mean_neighbours;
+  if (run.restart) {
+    a.text["restart_from"] = restart;
+    a.numbers["restart_day"] = run.start_day;
   }
-  if (!catalog_note.empty()) a.text["catalog_solver_settings"] = catalog_note;
-  a.numbers["time_step"] = summary.mean_time_step;
-  a.numbers["steps"] = static_cast<double>(summary.steps);
-  a.numbers["mass_fit_depth_error"] = init.mass_fit.max_relative_error;
-  a.numbers["days"] = end / earth::day;
-  add_parallel_figures(sim, summary, a, talk);
+  if (!run.catalog_note.empty()) a.text["catalog_solver_settings"] = run.catalog_note;
+  a.numbers["time_step"] = out.summary.mean_time_step;
+  a.numbers["mass_fit_depth_error"] = out.init.mass_fit.max_relative_error;
+  format::add_run_end(a, out.end_day, out.summary.steps);
+  a.numbers["days"] = out.end_day; // the same as run_days, for readers of files before run_days
+  return a;
+}
+
+int run(const RunRequest& r, int argc, const char* const* argv) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  format::Provenance provenance(argc, argv, ranks);
+  ResolvedRun run = resolve(r);
+  check(run, r, rank);
+
+  SimulationSettings s = run.settings.simulation;
+  s.communicator = MPI_COMM_WORLD;
+  in_collective_phase() = ranks > 1;
+  Simulation sim(*run.test_case, s);
+  RunRecorder recorder(sim);
+  const bool talk = !r.quiet && rank == 0;
+  const RunOutcome out = execute(run, sim, recorder, talk, r.restart);
+
+  format::Attributes a = record(run, sim, out, r.restart);
+  add_parallel_figures(sim, out.summary, a, talk);
   in_collective_phase() = false; // the root writes alone from here
   provenance.add_to(a);
-  recorder.write(o.out, a, summary.steps);
+  recorder.write(r.out, a, out.summary.steps);
   if (talk)
-    std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step per rank)\n", o.out.c_str(),
-                 summary.steps, summary.wall_seconds,
-                 1e6 * summary.wall_seconds * ranks /
-                     (static_cast<double>(summary.steps) * static_cast<double>(sim.global_particles())));
+    std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step per rank)\n", r.out.c_str(),
+                 out.summary.steps, out.summary.wall_seconds,
+                 1e6 * out.summary.wall_seconds * ranks /
+                     (static_cast<double>(out.summary.steps) * static_cast<double>(sim.global_particles())));
   return 0;
 }
 
 } // namespace
 
 Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
-  auto o = std::make_shared<RunOptions>();
+  auto r = std::make_shared<RunRequest>();
   auto* sub = app.add_subcommand("run", "Run a test case and write a run file (netCDF-4, CF-1.8).");
-  sub->add_option("--case", o->case_id, "Case id: W1..W7, GAL, LSB (case-insensitive); required unless --restart");
-  sub->add_option("--restart", o->restart,
+  sub->add_option("--case", r->case_id, "Case id: W1..W7, GAL, LSB (case-insensitive); required unless --restart");
+  sub->add_option("--restart", r->restart,
                   "Continue from this run file's last particle state (bitwise the same as an unsplit run; case "
                   "and scheme are the file's; --days is the day the run ends)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--alpha", o->alpha, "Rotation angle alpha [rad] (W1, W2, W3), in [0, pi]");
-  sub->add_flag("--perturbed", o->perturbed, "Perturbed variant (GAL)");
-  sub->add_option("--particles,-N", o->particles, "Number of particles (>= 642; 10*4^k+2 gives icosahedral sets)")
-      ->capture_default_str();
-  sub->add_option("--days", o->days, "Simulated days (default: the case's run length)")
-      ->each([o](const std::string&) { o->days_given = true; });
-  sub->add_option("--out,-o", o->out, "Output run file (written atomically)")->required();
-  sub->add_option("--output-days", o->output_days, "Comma-separated output days (default: the case's)");
-  sub->add_option("--cfl", o->cfl, "Courant number on (sqrt(g h) + |u|) and H")->capture_default_str();
-  sub->add_option("--eta", o->eta, "Smoothing length over mean particle spacing")->capture_default_str();
-  sub->add_option("--kernel", o->kernel, "wendland-c2 | wendland-c4")->capture_default_str();
-  sub->add_option("--gradient", o->gradient, "Pressure gradient: corrected | symmetric")->capture_default_str();
-  sub->add_option("--viscosity", o->viscosity, "Artificial viscosity alpha (0 switches it off)")->capture_default_str();
-  sub->add_option("--viscosity-beta", o->viscosity_beta, "Artificial viscosity beta")->capture_default_str();
-  sub->add_option("--viscosity-switch", o->viscosity_switch, "reconstruction | balsara | none")->capture_default_str();
-  sub->add_option("--contact-radius", o->contact, "Contact repulsion radius over spacing (0 switches it off)")
-      ->capture_default_str();
-  sub->add_option("--contact-strength", o->contact_strength, "Contact repulsion strength C")->capture_default_str();
-  sub->add_option("--skin", o->skin, "Verlet skin, fraction of the kernel support")->capture_default_str();
-  sub->add_option("--particle-set", o->point_set, "auto | icosahedral | fibonacci")->capture_default_str();
-  sub->add_option("--diagnostics-every", o->diagnostics_every, "Steps between diagnostics")->capture_default_str();
-  sub->add_option("--rebalance-every", o->rebalance_every,
-                  "Neighbour-list rebuilds between load re-balancing of the ranks (0: never)")
-      ->capture_default_str();
-  sub->add_flag("--quiet,-q", o->quiet, "No progress output");
-  return [o, sub, argc, argv] {
-    for (const char* name : {"case", "alpha", "perturbed", "particles", "cfl", "eta", "kernel", "gradient",
-                             "viscosity", "viscosity-beta", "viscosity-switch", "contact-radius",
-                             "contact-strength", "skin", "particle-set", "diagnostics-every"})
-      if (sub->count(std::string("--") + name) > 0) o->given.insert(name);
-    return run(*o, argc, argv);
+  sub->add_option("--alpha", r->alpha, "Rotation angle alpha [rad] (W1, W2, W3, LSB), in [0, pi]");
+  sub->add_flag("--perturbed", r->perturbed, "Perturbed variant (GAL)");
+  sub->add_option("--days", r->days, "Simulated days (default: the case's run length)");
+  sub->add_option("--out,-o", r->out, "Output run file (written atomically)")->required();
+  sub->add_option("--output-days", r->output_days, "Comma-separated output days (default: the case's)");
+  // The option table: every setting's option, its help and its default.
+  const RunSettings defaults;
+  auto texts = std::make_shared<std::map<std::string, std::string>>();
+  std::vector<std::pair<std::string, CLI::Option*>> table;
+  for (const auto& o : setting_options()) {
+    const std::string flags = "--" + o.name + (o.alias.empty() ? "" : "," + o.alias);
+    auto* opt = sub->add_option(flags, (*texts)[o.name], o.help)->default_str(o.text(defaults));
+    table.emplace_back(o.name, opt);
+  }
+  sub->add_flag("--quiet,-q", r->quiet, "No progress output");
+  return [r, texts, table, argc, argv] {
+    for (const auto& [name, opt] : table)
+      if (opt->count() > 0) r->given[name] = texts->at(name);
+    return run(*r, argc, argv);
   };
 }
 

@@ -1,11 +1,16 @@
-// The declarative catalog (cases/*.toml) and the C++ registry must agree:
-// the same ids, titles, sources, physics terms, parameters, run lengths,
-// output days and availability, for every variant.
+// The catalog (cases/*.toml) is the one place of each case's data; the C++
+// case files hold the fields. What the two halves must agree on: every
+// available case has a C++ file and every C++ file a catalog entry; every
+// variant can be made, with the catalog's run length, output days and
+// parameters; the reference kind says "analytic" exactly where the C++ case
+// has an exact solution; the first variant is what a case is made with by
+// default.
 #include "cases/catalog.hpp"
 #include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -28,25 +33,25 @@ TEST(Catalog, ListsW1ToW7GalAndLsbInOrder) {
   EXPECT_EQ(ids, (std::vector<std::string>{"W1", "W2", "W3", "W4", "W5", "W6", "W7", "GAL", "LSB"}));
 }
 
-TEST(Catalog, SameIdsAsTheRegistry) {
-  std::set<std::string> toml, cpp;
-  for (const auto& c : catalog()) toml.insert(c.id);
-  for (const auto& e : case_catalog()) cpp.insert(e.id);
-  EXPECT_EQ(toml, cpp);
+TEST(Catalog, AvailableCasesAreTheRegisteredOnes) {
+  std::set<std::string> available, registered;
+  for (const auto& c : catalog())
+    if (c.available()) available.insert(c.id);
+  for (const auto& id : registered_cases()) registered.insert(id);
+  EXPECT_EQ(available, registered);
 }
 
-TEST(Catalog, UnavailableCasesGiveTheRegistrysReason) {
+TEST(Catalog, UnavailableCasesSayWhy) {
   for (const auto& c : catalog()) {
+    if (c.available()) continue;
     SCOPED_TRACE(c.id);
-    for (const auto& e : case_catalog()) {
-      if (e.id != c.id) continue;
-      EXPECT_EQ(c.available(), static_cast<bool>(e.make));
-      if (!c.available()) {
-        EXPECT_FALSE(c.unavailable_reason.empty());
-        EXPECT_EQ(c.unavailable_reason, e.availability);
-        EXPECT_TRUE(c.variants.empty());
-      }
-      EXPECT_EQ(c.title, e.title);
+    EXPECT_FALSE(c.unavailable_reason.empty());
+    EXPECT_TRUE(c.variants.empty());
+    try {
+      make_case(c.id, {});
+      FAIL() << "an unavailable case was made";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(c.unavailable_reason), std::string::npos) << e.what();
     }
   }
   const auto w7 = std::find_if(catalog().begin(), catalog().end(), [](const auto& c) { return c.id == "W7"; });
@@ -54,35 +59,64 @@ TEST(Catalog, UnavailableCasesGiveTheRegistrysReason) {
   EXPECT_EQ(w7->reference, ReferenceKind::unavailable);
 }
 
-TEST(Catalog, EveryVariantMatchesTheCppCase) {
+TEST(Catalog, EveryVariantIsMadeWithTheCatalogsData) {
   for (const auto& c : catalog()) {
     for (const auto& v : c.variants) {
       SCOPED_TRACE(c.id + " " + v.name);
       const auto k = make_case(c.id, v.options);
       EXPECT_EQ(k->id(), c.id);
       EXPECT_EQ(k->title(), c.title);
-      EXPECT_EQ(k->source(), c.source);
-      EXPECT_EQ(k->terms().momentum, c.terms.momentum);
-      EXPECT_EQ(k->terms().coriolis, c.terms.coriolis);
-      EXPECT_EQ(k->terms().topography, c.terms.topography);
       EXPECT_EQ(k->default_days(), v.days);
       EXPECT_EQ(k->default_output_days(), v.output_days);
       EXPECT_EQ(k->has_exact_solution(), v.reference == ReferenceKind::analytic);
+      EXPECT_EQ(c.variant_of(k->options()), &v) << "the case's options do not name its variant";
       const auto p = k->parameters();
-      // Parameters are written to 17 significant digits in the TOML files
-      // (or are exact decimals), so they agree to a few ulps.
-      for (const auto& [name, value] : c.parameters) {
-        ASSERT_TRUE(p.count(name)) << "C++ case lacks parameter " << name;
-        EXPECT_NEAR(p.at(name), value, 1e-14 * std::max(1.0, std::abs(value))) << name;
-      }
+      for (const auto& [name, value] : c.parameters) EXPECT_EQ(p.at(name), value) << name;
       if (v.options.alpha) {
-        EXPECT_NEAR(p.at("alpha"), *v.options.alpha, 1e-15);
+        EXPECT_EQ(p.at("alpha"), *v.options.alpha);
       }
       if (v.options.perturbed) {
         EXPECT_EQ(p.at("perturbed"), *v.options.perturbed ? 1.0 : 0.0);
       }
     }
   }
+}
+
+TEST(Catalog, TheFirstVariantIsTheDefault) {
+  for (const auto& c : catalog()) {
+    if (!c.available()) continue;
+    SCOPED_TRACE(c.id);
+    const auto k = make_case(c.id, {});
+    EXPECT_EQ(c.variant_of(k->options()), &c.variants.front());
+    EXPECT_EQ(k->parameters(), make_case(c.id, c.variants.front().options)->parameters());
+  }
+}
+
+TEST(Catalog, VariantSlugsNameFilesUniquely) {
+  for (const auto& c : catalog()) {
+    std::set<std::string> slugs;
+    for (const auto& v : c.variants) EXPECT_TRUE(slugs.insert(v.slug()).second) << c.id << " " << v.slug();
+  }
+  CatalogVariant v;
+  v.options.alpha = 1.5207963267948965;
+  EXPECT_EQ(v.slug(), "alpha1.521");
+  v.options = {};
+  v.options.perturbed = true;
+  EXPECT_EQ(v.slug(), "perturbed1");
+  v.options = {};
+  v.name = "a b/c";
+  EXPECT_EQ(v.slug(), "a_b_c");
+}
+
+TEST(Catalog, SpectralCasesAreThoseWithMomentum) {
+  std::set<std::string> spectral;
+  for (const auto& c : catalog()) {
+    if (c.spectral.supported) {
+      spectral.insert(c.id);
+      EXPECT_TRUE(c.terms.momentum) << c.id;
+    }
+  }
+  EXPECT_EQ(spectral, (std::set<std::string>{"W2", "W5", "W6", "GAL", "LSB"}));
 }
 
 TEST(Catalog, LaddersAndThresholdsAreUsable) {
@@ -98,18 +132,37 @@ TEST(Catalog, LaddersAndThresholdsAreUsable) {
   }
 }
 
+TEST(Catalog, UnknownIdsNameTheKnownOnes) {
+  try {
+    make_case("W99", {});
+    FAIL() << "no error for an unknown case";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown case 'W99' (known: W1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Catalog, BadFilesFailWithTheFileAndTheKey) {
   const auto dir = std::filesystem::temp_directory_path() / "sphsw_catalog_test";
   std::filesystem::create_directories(dir);
   const auto path = (dir / "bad.toml").string();
-  std::ofstream(path) << "id = \"X\"\ntitle = \"t\"\nsource = \"s\"\n[physics]\nmomentum = true\ncoriolis = true\n"
-                         "topography = false\n[run]\ndays = 1\noutput_days = [1]\n[reference]\nkind = \"guess\"\n";
-  try {
-    load_catalog_file(path);
-    FAIL() << "no error for an unknown reference kind";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.toml"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("guess"), std::string::npos) << e.what();
-  }
+  const std::string head = "id = \"X\"\ntitle = \"t\"\nsource = \"s\"\n[physics]\nmomentum = false\ncoriolis = true\n"
+                           "topography = false\n[run]\ndays = 1\noutput_days = [1]\n";
+  auto expect_failure = [&](const std::string& text, const std::string& key) {
+    std::ofstream(path) << head << text;
+    try {
+      load_catalog_file(path);
+      FAIL() << "no error for " << key;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.toml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_failure("[reference]\nkind = \"guess\"\n", "guess");
+  expect_failure("[reference]\nkind = \"unavailable\"\nreason = \"r\"\n[resolution]\nladder = [642]\n"
+                 "[spectral]\ndissipation = \"none\"\n",
+                 "spectral");
+  expect_failure("[reference]\nkind = \"unavailable\"\nreason = \"r\"\n[resolution]\nladder = [642]\n"
+                 "[solver]\neta = true\n",
+                 "eta");
   std::filesystem::remove_all(dir);
 }

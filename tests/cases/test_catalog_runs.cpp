@@ -1,9 +1,10 @@
 // The solver runs every available case and variant of the catalog at the
-// ladder's smallest N, with the catalog's solver settings: a short run
-// (0.05 days, a few steps) that must stay finite, on the sphere, and keep
-// its mass.
+// ladder's smallest N, with the catalog's solver settings (applied as sphsw
+// run applies them): a short run (0.05 days, a few steps) that must stay
+// finite, on the sphere, and keep its mass.
 #include "cases/catalog.hpp"
 #include "cases/registry.hpp"
+#include "solver/run_settings.hpp"
 #include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -18,10 +19,10 @@ TEST(CatalogRuns, EveryAvailableVariantRunsAtTheSmallestN) {
     for (const auto& v : c.variants) {
       SCOPED_TRACE(c.id + " " + v.name);
       const auto k = make_case(c.id, v.options);
-      SimulationSettings s;
-      s.particles = c.ladder.front();
-      if (c.solver_options.count("eta")) s.scheme.eta = c.solver_options.at("eta");
-      Simulation sim(*k, s);
+      RunSettings s;
+      apply_catalog_settings(s, c);
+      s.simulation.particles = c.ladder.front();
+      Simulation sim(*k, s.simulation);
       sim.initialise();
       double mass0 = 0;
       for (std::size_t i = 0; i < sim.particles().owned; ++i) mass0 += sim.particles().m[i];
@@ -51,4 +52,27 @@ TEST(CatalogRuns, EveryAvailableVariantRunsAtTheSmallestN) {
       EXPECT_NEAR(mass, mass0, 1e-13 * std::abs(mass0));
     }
   }
+}
+
+// The catalog's [solver] tables name options of the option table; an
+// option there that the table does not know, or that the catalog may not
+// set, is an error naming the file.
+TEST(CatalogRuns, SolverTablesNameRunOptions) {
+  for (const auto& c : load_catalog()) {
+    RunSettings s;
+    EXPECT_NO_THROW(apply_catalog_settings(s, c)) << c.id;
+  }
+  CatalogEntry w1 = catalog_entry("W1");
+  RunSettings s;
+  EXPECT_EQ(apply_catalog_settings(s, w1), "eta = 1.000000");
+  EXPECT_EQ(s.simulation.scheme.eta, 1.0);
+  RunSettings kept;
+  EXPECT_EQ(apply_catalog_settings(kept, w1, {"eta"}), "");
+  EXPECT_EQ(kept.simulation.scheme.eta, SchemeOptions{}.eta);
+  w1.solver_options["frobnicate"] = 1.0;
+  EXPECT_THROW(apply_catalog_settings(s, w1), std::runtime_error);
+  w1.solver_options = {{"particles", 642.0}};
+  EXPECT_THROW(apply_catalog_settings(s, w1), std::runtime_error);
+  w1.solver_options = {{"eta", 0.1}};
+  EXPECT_THROW(apply_catalog_settings(s, w1), std::runtime_error);
 }

@@ -167,12 +167,7 @@ namespace {
 // W2 with a typical transcription slip, u0^2 for u0^2 / 2 in the depth.
 class MistypedW2 final : public Case {
 public:
-  explicit MistypedW2(std::unique_ptr<Case> w2) : w2_(std::move(w2)) {}
-  std::string id() const override { return "W2"; }
-  std::string title() const override { return w2_->title(); }
-  std::string source() const override { return w2_->source(); }
-  PhysicsTerms terms() const override { return w2_->terms(); }
-  std::map<std::string, double> parameters() const override { return w2_->parameters(); }
+  explicit MistypedW2(std::unique_ptr<Case> w2) : Case(w2->catalog(), w2->options()), w2_(std::move(w2)) {}
   Vec3 rotation_vector() const override { return w2_->rotation_vector(); }
   double depth(const Vec3& X) const override {
     const double u0 = w2_->parameters().at("u0"), s = w2_->rotation_vector().normalized().dot(X.normalized());
@@ -183,8 +178,6 @@ public:
   double exact_depth(double, const Vec3& X) const override { return depth(X); }
   Vec3 exact_velocity(double t, const Vec3& X) const override { return w2_->exact_velocity(t, X); }
   double exact_vorticity(double t, const Vec3& X) const override { return w2_->exact_vorticity(t, X); }
-  double default_days() const override { return 5; }
-  std::vector<double> default_output_days() const override { return {5}; }
 
 private:
   std::unique_ptr<Case> w2_;

@@ -11,19 +11,23 @@ namespace {
 
 // W6's fields (a flow with shear and divergence once it evolves) in a
 // non-rotating frame, so that angular momentum is an invariant.
+CatalogEntry non_rotating_entry() {
+  CatalogEntry e;
+  e.id = "W6-NONROTATING";
+  e.title = "W6 fields, Omega = 0";
+  e.source = "test";
+  e.terms = {true, false, false};
+  e.days = 1;
+  e.output_days = {1};
+  return e;
+}
+
 class NonRotating final : public Case {
 public:
-  NonRotating() : base_(make_case("W6", {})) {}
-  std::string id() const override { return "W6-NONROTATING"; }
-  std::string title() const override { return "W6 fields, Omega = 0"; }
-  std::string source() const override { return "test"; }
-  PhysicsTerms terms() const override { return {true, false, false}; }
-  std::map<std::string, double> parameters() const override { return {}; }
+  NonRotating() : Case(non_rotating_entry(), {}), base_(make_case("W6", {})) {}
   Vec3 rotation_vector() const override { return Vec3::Zero(); }
   double depth(const Vec3& X) const override { return base_->depth(X); }
   Vec3 velocity(const Vec3& X) const override { return base_->velocity(X); }
-  double default_days() const override { return 1; }
-  std::vector<double> default_output_days() const override { return {1}; }
 
 private:
   std::unique_ptr<Case> base_;

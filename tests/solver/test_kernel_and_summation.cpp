@@ -47,7 +47,7 @@ TEST(Kernel, NormalisedOnTheSphere) {
   for (auto shape : {KernelShape::wendland_c2, KernelShape::wendland_c4})
     for (double support : {50e3, 600e3, 3000e3}) {
       const SphericalKernel k(shape, support, a);
-      EXPECT_NEAR(sphere_integral(k), 1.0, 1e-9) << kernel_name(shape) << " R = " << support;
+      EXPECT_NEAR(sphere_integral(k), 1.0, 1e-9) << kernel_shapes.name(shape) << " R = " << support;
     }
 }
 

@@ -11,20 +11,24 @@ using namespace sphsw;
 namespace {
 
 // W5's mountain under a flat free surface at 5960 m, no wind, no rotation.
+CatalogEntry lake_entry() {
+  CatalogEntry e;
+  e.id = "LAKE";
+  e.title = "lake at rest over the W5 mountain";
+  e.source = "test";
+  e.terms = {true, false, true};
+  e.days = 1;
+  e.output_days = {1};
+  return e;
+}
+
 class LakeAtRest final : public Case {
 public:
-  LakeAtRest() : mountain_(make_case("W5", {})) {}
-  std::string id() const override { return "LAKE"; }
-  std::string title() const override { return "lake at rest over the W5 mountain"; }
-  std::string source() const override { return "test"; }
-  PhysicsTerms terms() const override { return {true, false, true}; }
-  std::map<std::string, double> parameters() const override { return {}; }
+  LakeAtRest() : Case(lake_entry(), {}), mountain_(make_case("W5", {})) {}
   Vec3 rotation_vector() const override { return Vec3::Zero(); }
   double topography(const Vec3& X) const override { return mountain_->topography(X); }
   double depth(const Vec3& X) const override { return 5960.0 - topography(X); }
   Vec3 velocity(const Vec3&) const override { return Vec3::Zero(); }
-  double default_days() const override { return 1; }
-  std::vector<double> default_output_days() const override { return {1}; }
 
 private:
   std::unique_ptr<Case> mountain_;

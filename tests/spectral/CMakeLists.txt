@@ -28,7 +28,8 @@ spectral_cli_rejects(dt_not_dividing "error: output day 1 is not a whole number 
 spectral_cli_rejects(truncation_range "truncation" --case W2 --truncation 0 --out ${x})
 spectral_cli_rejects(missing_case "case is required" --out ${x})
 spectral_cli_rejects(bad_scheme "scheme" --case W2 --scheme euler --out ${x})
-spectral_cli_rejects(perturbed_on_w5 "error: case W5 takes no --perturbed" --case W5 --perturbed 1 --out ${x})
+spectral_cli_rejects(perturbed_on_w5 "error: case W5 takes no --perturbed" --case W5 --perturbed --out ${x})
+spectral_cli_rejects(not_a_spectral_case "error: case W3 is not one the spectral model runs" --case W3 --out ${x})
 add_test(NAME spectral_cli_help COMMAND sphsw-spectral run --help)
 add_test(NAME spectral_cli_w2_run COMMAND sphsw-spectral run --case W2 --truncation 21 --days 1 --quiet
          --out ${CMAKE_CURRENT_BINARY_DIR}/w2_T21.nc)

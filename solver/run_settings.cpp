@@ -1,0 +1,210 @@
+#include "solver/run_settings.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <type_traits>
+
+namespace sphsw {
+
+namespace {
+
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+void check_range(const std::string& name, const NumberRange& r, double x) {
+  const std::string got = ", got " + number_text(x);
+  if (!std::isfinite(x)) throw std::invalid_argument("--" + name + " must be a finite number" + got);
+  if (r.whole && x != std::floor(x)) throw std::invalid_argument("--" + name + " must be a whole number" + got);
+  const bool low_ok = r.low_open ? x > r.low : x >= r.low;
+  const bool high_ok = r.high_open ? x < r.high : x <= r.high;
+  if (low_ok && high_ok) return;
+  if (std::isinf(r.high))
+    throw std::invalid_argument("--" + name + " must be " + (r.low_open ? "> " : ">= ") + number_text(r.low) + got);
+  throw std::invalid_argument("--" + name + " must lie in " + (r.low_open ? "(" : "[") + number_text(r.low) + ", " +
+                              number_text(r.high) + (r.high_open ? ")" : "]") + got);
+}
+
+// An option whose value is a number held by the member that 'member'
+// returns (a generic lambda, so that it serves both const and non-const
+// settings).
+template <class Member>
+SettingOption number_option(std::string name, std::string attribute, std::string help, NumberRange range,
+                            Member member) {
+  SettingOption o;
+  o.name = std::move(name);
+  o.attribute = std::move(attribute);
+  o.help = std::move(help);
+  o.range = range;
+  o.get = [member](const RunSettings& s) -> SettingValue { return static_cast<double>(member(s)); };
+  o.assign = [member](RunSettings& s, const SettingValue& v) {
+    auto& m = member(s);
+    m = static_cast<std::remove_reference_t<decltype(m)>>(std::get<double>(v));
+  };
+  return o;
+}
+
+// An option whose value is one of the names of an enumeration.
+template <class Enum, class Member>
+SettingOption name_option(std::string name, std::string attribute, std::string help, const Names<Enum>& names,
+                          Member member) {
+  SettingOption o;
+  o.name = std::move(name);
+  o.attribute = std::move(attribute);
+  o.help = std::move(help) + ": " + names.list(" | ");
+  o.is_name = true;
+  o.get = [&names, member](const RunSettings& s) -> SettingValue { return names.name(member(s)); };
+  o.assign = [&names, member](RunSettings& s, const SettingValue& v) {
+    member(s) = names.from_name(std::get<std::string>(v));
+  };
+  return o;
+}
+
+std::vector<SettingOption> make_options() {
+  NumberRange non_negative{0.0};
+  std::vector<SettingOption> all;
+  auto particles = number_option("particles", "particles",
+                                 "Number of particles (>= 642; 10*4^k+2 gives icosahedral sets)",
+                                 {642.0, NumberRange{}.high, false, false, true},
+                                 [](auto& s) -> auto& { return s.simulation.particles; });
+  particles.alias = "-N";
+  particles.from_catalog = false; // a case's resolutions are its ladder
+  all.push_back(particles);
+  all.push_back(name_option("particle-set", "particle_set", "Particle set", point_set_kinds,
+                            [](auto& s) -> auto& { return s.simulation.point_set; }));
+  all.push_back(name_option("kernel", "kernel", "Kernel", kernel_shapes,
+                            [](auto& s) -> auto& { return s.simulation.scheme.kernel; }));
+  all.push_back(number_option("eta", "eta", "Smoothing length over mean particle spacing", {0.8, 6.0},
+                              [](auto& s) -> auto& { return s.simulation.scheme.eta; }));
+  all.push_back(name_option("gradient", "pressure_gradient", "Pressure gradient", pressure_gradients,
+                            [](auto& s) -> auto& { return s.simulation.scheme.gradient; }));
+  all.push_back(number_option("viscosity", "viscosity_alpha", "Artificial viscosity alpha (0 switches it off)",
+                              non_negative, [](auto& s) -> auto& { return s.simulation.scheme.viscosity_alpha; }));
+  all.push_back(number_option("viscosity-beta", "viscosity_beta", "Artificial viscosity beta", non_negative,
+                              [](auto& s) -> auto& { return s.simulation.scheme.viscosity_beta; }));
+  all.push_back(name_option("viscosity-switch", "viscosity_switch", "Viscosity switch", viscosity_switches,
+                            [](auto& s) -> auto& { return s.simulation.scheme.viscosity_switch; }));
+  all.push_back(number_option("contact-radius", "contact_radius",
+                              "Contact repulsion radius over spacing (0 switches it off)", {},
+                              [](auto& s) -> auto& { return s.simulation.scheme.contact_radius; }));
+  all.push_back(number_option("contact-strength", "contact_strength", "Contact repulsion strength C", {},
+                              [](auto& s) -> auto& { return s.simulation.scheme.contact_strength; }));
+  all.push_back(number_option("cfl", "cfl", "Courant number on (sqrt(g h) + |u|) and H", {0.0, 2.0, true, false},
+                              [](auto& s) -> auto& { return s.simulation.cfl; }));
+  all.push_back(number_option("skin", "skin", "Verlet skin, fraction of the kernel support", {0.0, 1.0},
+                              [](auto& s) -> auto& { return s.simulation.scheme.skin; }));
+  all.push_back(number_option("diagnostics-every", "diagnostics_every", "Steps between diagnostics",
+                              {1.0, NumberRange{}.high, false, false, true},
+                              [](auto& s) -> auto& { return s.diagnostics_every; }));
+  all.push_back(number_option("rebalance-every", "",
+                              "Neighbour-list rebuilds between load re-balancing of the ranks (0: never)",
+                              {0.0, NumberRange{}.high, false, false, true},
+                              [](auto& s) -> auto& { return s.simulation.rebalance_every; }));
+  return all;
+}
+
+void validate(const SettingOption& o, const SettingValue& v) {
+  if (o.is_name) {
+    if (!std::holds_alternative<std::string>(v)) throw std::invalid_argument("--" + o.name + " takes a name");
+    RunSettings scratch;
+    o.assign(scratch, v); // throws for an unknown name
+  } else {
+    if (!std::holds_alternative<double>(v)) throw std::invalid_argument("--" + o.name + " takes a number");
+    check_range(o.name, o.range, std::get<double>(v));
+  }
+}
+
+} // namespace
+
+void SettingOption::set(RunSettings& s, const SettingValue& value) const {
+  validate(*this, value);
+  assign(s, value);
+}
+
+SettingValue SettingOption::parse(const std::string& text) const {
+  if (is_name) return text;
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw std::invalid_argument("--" + name + ": '" + text + "' is not a number");
+  return value;
+}
+
+std::string SettingOption::text(const RunSettings& s) const {
+  const SettingValue v = get(s);
+  return is_name ? std::get<std::string>(v) : number_text(std::get<double>(v));
+}
+
+const std::vector<SettingOption>& setting_options() {
+  static const std::vector<SettingOption> all = make_options();
+  return all;
+}
+
+const SettingOption* find_setting_option(const std::string& name) {
+  for (const auto& o : setting_options())
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+void check_settings(const SimulationSettings& s) {
+  RunSettings r;
+  r.simulation = s;
+  for (const auto& o : setting_options()) validate(o, o.get(r));
+}
+
+std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, const std::set<std::string>& keep) {
+  std::string note;
+  for (const auto& [key, value] : entry.solver_options) {
+    const SettingOption* o = find_setting_option(key);
+    if (!o) throw std::runtime_error(entry.file + ": [solver] " + key + " is not a run option");
+    if (!o->from_catalog) throw std::runtime_error(entry.file + ": [solver] " + key + " is not set by the catalog");
+    if (keep.count(key)) continue;
+    try {
+      o->set(s, value);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(entry.file + ": [solver] " + e.what());
+    }
+    note += (note.empty() ? "" : ", ") + key + " = " +
+            (o->is_name ? std::get<std::string>(value) : std::to_string(std::get<double>(value)));
+  }
+  return note;
+}
+
+void restore_settings(RunSettings& s, const format::Attributes& a, const std::string& path,
+                      const std::map<std::string, SettingValue>& given) {
+  for (const auto& o : setting_options()) {
+    if (o.attribute.empty()) continue;
+    SettingValue file_value;
+    if (o.is_name) {
+      const auto it = a.text.find(o.attribute);
+      if (it == a.text.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + o.attribute + "'");
+      file_value = it->second;
+    } else {
+      const auto it = a.numbers.find(o.attribute);
+      if (it == a.numbers.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + o.attribute + "'");
+      file_value = it->second;
+    }
+    if (const auto g = given.find(o.name); g != given.end() && !(g->second == file_value))
+      throw std::invalid_argument("--" + o.name + " differs from the restart file's value; a restarted run keeps "
+                                  "the case and scheme of the run it continues");
+    o.set(s, file_value);
+  }
+}
+
+void add_settings_attributes(const RunSettings& s, format::Attributes& a) {
+  for (const auto& o : setting_options()) {
+    if (o.attribute.empty()) continue;
+    const SettingValue v = o.get(s);
+    if (o.is_name) a.text[o.attribute] = std::get<std::string>(v);
+    else a.numbers[o.attribute] = std::get<double>(v);
+  }
+}
+
+} // namespace sphsw

@@ -1,0 +1,80 @@
+// The settings of a run and the table of its options, each declared once:
+// its name (--name on the command line, the key in a catalog [solver]
+// table), the run-file attribute it is recorded as, its help, its range and
+// the member it sets. The defaults are the members' initialisers
+// (SimulationSettings, SchemeOptions, RunSchedule). The table drives the
+// command line (solver/cli/run_command.cpp), the catalog's [solver]
+// override, a restart's agreement with the file it continues, the
+// attributes of the run file, and the range checks of Simulation.
+#pragma once
+
+#include "cases/catalog.hpp"
+#include "reference/format/field_file.hpp"
+#include "solver/run_driver.hpp"
+#include "solver/simulation.hpp"
+
+#include <functional>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace sphsw {
+
+struct RunSettings {
+  SimulationSettings simulation;
+  int diagnostics_every = RunSchedule{}.diagnostics_every; // steps between diagnostics rows
+};
+
+// The allowed values of a number option.
+struct NumberRange {
+  double low = -std::numeric_limits<double>::infinity(), high = std::numeric_limits<double>::infinity();
+  bool low_open = false, high_open = false;
+  bool whole = false; // whole numbers only
+};
+
+struct SettingOption {
+  std::string name;      // "viscosity-beta": --viscosity-beta, [solver] viscosity-beta
+  std::string alias;     // a short command-line form ("-N"), may be empty
+  std::string attribute; // "viscosity_beta"; empty: not recorded (the results do not depend on it)
+  std::string help;
+  bool from_catalog = true;  // a catalog's [solver] table may set it
+  bool is_name = false;      // its values are names (text), else numbers
+  NumberRange range;         // numbers only
+  std::function<SettingValue(const RunSettings&)> get;
+  std::function<void(RunSettings&, const SettingValue&)> assign; // unchecked; use set()
+
+  // Checks the value (a name known to the option, a number in range; one
+  // line naming --name, std::invalid_argument) and assigns it.
+  void set(RunSettings& s, const SettingValue& value) const;
+  // The value of a command-line word ("1.5", "balsara"); throws as set().
+  SettingValue parse(const std::string& text) const;
+  // The value as the command line and the catalog note print it.
+  std::string text(const RunSettings& s) const;
+};
+
+// Every option, in the order of --help.
+const std::vector<SettingOption>& setting_options();
+// By name; nullptr if none.
+const SettingOption* find_setting_option(const std::string& name);
+
+// Checks every option's value (Simulation's constructor does).
+void check_settings(const SimulationSettings& s);
+
+// Applies a catalog entry's [solver] table, except the options in 'keep'
+// (given on the command line); returns what it set ("eta = 1.000000"), or
+// an empty string. Throws std::runtime_error naming the catalog file for a
+// key that is no option or not one the catalog may set.
+std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, const std::set<std::string>& keep = {});
+
+// A restart continues the run of 'attributes': every recorded option takes
+// the file's value. An option in 'given' (name -> value) must agree with
+// it; otherwise std::invalid_argument. Throws std::runtime_error if an
+// attribute is missing.
+void restore_settings(RunSettings& s, const format::Attributes& attributes, const std::string& path,
+                      const std::map<std::string, SettingValue>& given);
+
+// The recorded options as run-file attributes.
+void add_settings_attributes(const RunSettings& s, format::Attributes& attributes);
+
+} // namespace sphsw

@@ -1,0 +1,58 @@
+// The option table (solver/run_settings.hpp): names and ranges checked in
+// one place, the attributes a run file records, and a restart's agreement
+// with the file it continues.
+#include "solver/run_settings.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace sphsw;
+
+TEST(RunSettings, NamesAndRangesAreChecked) {
+  RunSettings s;
+  const auto& kernel = *find_setting_option("kernel");
+  kernel.set(s, std::string("wendland-c4"));
+  EXPECT_EQ(s.simulation.scheme.kernel, KernelShape::wendland_c4);
+  EXPECT_THROW(kernel.set(s, std::string("gauss")), std::invalid_argument);
+  EXPECT_THROW(kernel.set(s, 1.0), std::invalid_argument);
+  const auto& eta = *find_setting_option("eta");
+  EXPECT_THROW(eta.set(s, 0.5), std::invalid_argument);
+  EXPECT_THROW(eta.parse("1.5x"), std::invalid_argument);
+  eta.set(s, eta.parse("2"));
+  EXPECT_EQ(s.simulation.scheme.eta, 2.0);
+  EXPECT_THROW(find_setting_option("particles")->set(s, 1000.5), std::invalid_argument);
+  EXPECT_THROW(find_setting_option("cfl")->set(s, 0.0), std::invalid_argument);
+  try {
+    find_setting_option("particles")->set(s, 100.0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--particles must be >= 642, got 100");
+  }
+  SimulationSettings bad;
+  bad.scheme.skin = 2;
+  EXPECT_THROW(check_settings(bad), std::invalid_argument);
+  EXPECT_NO_THROW(check_settings(SimulationSettings{}));
+}
+
+TEST(RunSettings, AttributesRecordEveryRecordedOptionAndRestoreIt) {
+  RunSettings s;
+  s.simulation.particles = 2562;
+  s.simulation.scheme.viscosity_switch = ViscositySwitch::balsara;
+  s.simulation.cfl = 0.3;
+  s.diagnostics_every = 7;
+  format::Attributes a;
+  add_settings_attributes(s, a);
+  EXPECT_EQ(a.numbers.at("particles"), 2562.0);
+  EXPECT_EQ(a.text.at("viscosity_switch"), "balsara");
+  EXPECT_EQ(a.text.at("pressure_gradient"), "corrected");
+  EXPECT_EQ(a.numbers.at("viscosity_alpha"), 1.0);
+  EXPECT_EQ(a.numbers.at("diagnostics_every"), 7.0);
+  EXPECT_FALSE(a.numbers.count("rebalance_every")); // not recorded: the results do not depend on it
+  RunSettings restored;
+  restore_settings(restored, a, "run.nc", {{"cfl", 0.3}});
+  EXPECT_EQ(restored.simulation.particles, 2562u);
+  EXPECT_EQ(restored.simulation.scheme.viscosity_switch, ViscositySwitch::balsara);
+  EXPECT_EQ(restored.diagnostics_every, 7);
+  EXPECT_THROW(restore_settings(restored, a, "run.nc", {{"cfl", 0.4}}), std::invalid_argument);
+  a.numbers.erase("skin");
+  EXPECT_THROW(restore_settings(restored, a, "run.nc", {}), std::runtime_error);
+}
