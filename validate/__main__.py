@@ -12,6 +12,7 @@ import os
 import sys
 
 from . import campaign, convergence, reference, score
+from .constants import TIME_TOL_DAYS
 from .errors import ValidationError
 
 EXIT_PASS, EXIT_FAIL, EXIT_INPUT = 0, 1, 2
@@ -76,7 +77,7 @@ def _convergence(a) -> int:
         if case is not None and (r["case"], r["variant"]) != case:
             raise ValidationError(f"{path} is {r['case']} {r['variant']}, not {case[0]} {case[1]}")
         case = (r["case"], r["variant"])
-        if runs and abs(r["time_days"] - runs[0]["time_days"]) > score.TIME_TOL_DAYS:
+        if runs and abs(r["time_days"] - runs[0]["time_days"]) > TIME_TOL_DAYS:
             raise ValidationError(f"{path} is scored at day {r['time_days']:g}, the first run at "
                                   f"day {runs[0]['time_days']:g}; give --time-days")
         if r["resolution"] is None:

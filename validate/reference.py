@@ -27,6 +27,7 @@ import os
 import re
 from pathlib import Path
 
+from .constants import TIME_TOL_DAYS
 from .errors import ValidationError
 
 try:
@@ -40,10 +41,6 @@ VARIANT_PARAMETERS = ("alpha", "perturbed")
 # to ~1e-16. 1e-9 rad tolerates a text round trip at 10 digits and is far
 # below the catalog's smallest difference between variants (0.05 rad).
 ALPHA_TOL = 1e-9
-
-# Output times of two files agree to rounding; 1e-6 days (0.09 s) is far
-# above it and far below a time step.
-TIME_TOL_DAYS = 1e-6
 
 
 def default_root() -> Path:

@@ -26,7 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import jinja2  # noqa: E402
 
-from . import fields  # noqa: E402
+from . import fields, verdict  # noqa: E402
 
 DPI = 72
 INVARIANT_LABELS = {"mass": "mass", "energy": "total energy",
@@ -456,10 +456,10 @@ def write(report_dir: Path, m: dict) -> None:
     figs = {"convergence": convergence_figure(m["convergence"], report_dir),
             "speed": speed_figure(speed_points(runs), report_dir),
             "conservation": conservation_figure(heads, report_dir)}
-    counts = {}
-    for r in runs:
-        counts[r["status"]] = counts.get(r["status"], 0) + 1
-    overall = "FAIL" if any(s["status"] in ("FAIL", "ERROR") for s in m["cases"]) else "PASS"
+    # The verdict as metrics.json has it (verdict.py; worked out there for a
+    # metrics.json written before it was recorded).
+    result = m.get("overall") or verdict.overall(m["cases"], runs)
+    counts, overall = result["run_counts"], result["status"]
 
     def img(name):
         data = (report_dir / name).read_bytes()

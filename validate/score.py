@@ -33,12 +33,8 @@ import os
 import numpy as np
 
 from . import conservation, fields, norms, reference, stability
+from .constants import TIME_TOL_DAYS
 from .errors import ValidationError
-
-# Output times of a run and of its reference are the same days written by
-# two programs (run: accumulated time steps, ~1e-10 s off). 1e-6 days
-# (0.09 s) is far above that and far below any time step.
-TIME_TOL_DAYS = 1e-6
 
 PROVENANCE_KEYS = ("git_commit", "git_dirty", "compiler", "build_type", "compiler_flags",
                    "mpi_library", "netcdf_library", "ranks", "host", "start_utc", "end_utc",

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .constants import DAY
+from .constants import DAY, TIME_TOL_DAYS
 from .fields import FieldFile
 
 # Cases whose h is a passive tracer, allowed to touch or undershoot zero.
@@ -32,11 +32,6 @@ TRACER_CASES = {"W1"}
 # W1's bell keeps its 1000 m peak). 1.5x can only be a blow-up (a W5 run at
 # N = 642 that went unstable reached 2x), not an accuracy matter.
 MAX_GROWTH = 1.5
-
-# Output times are accumulated from time steps; a run that reached its end
-# lands on it to ~1e-10 s. 1e-6 days (0.09 s) is far above that and far
-# below any time step.
-TIME_TOL_DAYS = 1e-6
 
 
 def _finished(run: FieldFile, reference: FieldFile | None) -> tuple[bool | None, str]:

@@ -19,4 +19,4 @@ run --case W5 --truncation 213 --dt 150 --output-days 5,10,15 --days 15 --out "$
 run --case W6 --truncation 213 --dt 100 --output-days 7,14 --days 14 --out "$out/W6_T213.nc"
 
 # Perturbed Galewsky jet, nu = 1e5 m^2/s Laplacian diffusion, RK4.
-run --case GAL --perturbed 1 --truncation 256 --dt 90 --output-days 4,5,6 --days 6 --out "$out/GAL_perturbed1_T256.nc"
+run --case GAL --perturbed --truncation 256 --dt 90 --output-days 4,5,6 --days 6 --out "$out/GAL_perturbed1_T256.nc"

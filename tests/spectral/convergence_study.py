@@ -198,7 +198,7 @@ def gal_study(binary, work):
     """Perturbed GAL: the stored T256 reference against T170 (RK4)."""
     print("\n### GAL (perturbed) convergence: T170 against the stored T256\n")
     ref = os.path.join(HIGHEST, "GAL_perturbed1_T256.nc")
-    low, wall = run(binary, work, "GAL", 170, 6, None, extra=["--perturbed", "1"], output_days=[4, 5, 6])
+    low, wall = run(binary, work, "GAL", 170, 6, None, extra=["--perturbed"], output_days=[4, 5, 6])
     print("| day | l2(h) | l2(zeta) | max abs zeta T256 [1/s] | T170 wall [s] |")
     print("|---|---|---|---|---|")
     with netCDF4.Dataset(ref) as r, netCDF4.Dataset(low) as f:

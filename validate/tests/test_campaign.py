@@ -20,7 +20,7 @@ import pytest
 
 netCDF4 = pytest.importorskip("netCDF4")
 
-from validate import campaign  # noqa: E402
+from validate import catalog, plan, verdict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SPHSW = ROOT / "build" / "solver" / "sphsw"
@@ -61,6 +61,8 @@ def test_report_and_metrics_exist_and_agree(smoke):
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     m = json.loads((rep / "metrics.json").read_text())
     assert {r["case"] for r in m["runs"]} == {"W2", "LSB"}
+    assert m["overall"] == {"status": "PASS", "run_counts": {"PASS": 2}, "failing_cases": []}
+    assert "Overall: **PASS**" in (rep / "index.md").read_text()
     assert all(r["status"] == "PASS" and r["resolution"] == "N642" for r in m["runs"])
     md = (rep / "index.md").read_text()
     html = (rep / "index.html").read_text()
@@ -143,36 +145,88 @@ def test_metrics_norms_agree_with_independent_recomputation(smoke):
 
 
 def test_tiers_file_plans_every_available_case():
-    catalog = campaign.load_catalog(ROOT / "cases")
-    tiers = campaign.load_tiers()
+    entries = catalog.load(SPHSW)
+    tiers = plan.load_tiers()
     assert {"smoke", "standard", "full"} <= set(tiers)
-    runs, skipped = campaign.plan(catalog, tiers["smoke"], Path("/nonexistent"), None, False)
-    avail = {c["id"] for c in catalog if campaign.available(c)}
+    runs, skipped = plan.plan(entries, tiers["smoke"], Path("/nonexistent"), None, False)
+    avail = {c["id"] for c in entries if c["available"]}
     assert {r.case for r in runs} == avail
-    assert {s["case"] for s in skipped} == {c["id"] for c in catalog} - avail
+    assert {s["case"] for s in skipped} == {c["id"] for c in entries} - avail
     for r in runs:   # smallest rung, first output day
-        c = next(c for c in catalog if c["id"] == r.case)
-        assert r.n == c["resolution"]["ladder"][0]
-        assert r.days == campaign.variants(c)[0]["output_days"][0]
-    std, _ = campaign.plan(catalog, tiers["standard"], Path("/nonexistent"), None, False)
+        c = catalog.entry(entries, r.case)
+        assert r.n == c["ladder"][0]
+        assert r.days == c["variants"][0]["output_days"][0]
+        assert r.folder.parent.name == c["variants"][0]["slug"]
+    std, _ = plan.plan(entries, tiers["standard"], Path("/nonexistent"), None, False)
     for cid in avail:
         assert len({r.n for r in std if r.case == cid}) == 3
+    # the spectral model as a second method exactly where the catalog says it runs
+    with_spectral, _ = plan.plan(entries, tiers["smoke"], Path("/nonexistent"), None, True)
+    assert {r.case for r in with_spectral if r.method == "spectral"} == \
+        {c["id"] for c in entries if c["available"] and c["spectral"]} == {"W2", "W5", "W6", "GAL", "LSB"}
+
+
+def test_catalog_is_the_solvers_reading():
+    entries = catalog.load(SPHSW)
+    w1, gal = catalog.entry(entries, "w1"), catalog.entry(entries, "GAL")
+    assert w1["solver"] == {"eta": 1.0} and w1["physics"]["momentum"] is False
+    assert [v["days"] for v in gal["variants"]] == [5, 6]
+    assert gal["variants"][1]["output_days"] == [4, 5, 6] and gal["variants"][1]["perturbed"] is True
+    assert gal["spectral"] == {"dissipation": "diffusion", "coefficient": 1e5}
+    assert catalog.entry(entries, "W7")["available"] is False
+    with pytest.raises(Exception, match="unknown case"):
+        catalog.entry(entries, "W99")
+    with pytest.raises(Exception, match="failed"):
+        catalog.load(SPHSW, "/nonexistent")
+
+
+def test_runs_give_no_solver_settings_the_solver_applies_them(tmp_path):
+    """The catalog's [solver] table (W1's eta) is applied once, by the solver:
+    the campaign's command does not pass it, and the run file records it."""
+    from validate import execute
+    entries = catalog.load(SPHSW)
+    runs, _ = plan.plan(entries, {"variants": "first", "ladder": [642], "days": 0.05},
+                        tmp_path, ["W1"], False)
+    runner = execute.Runner(SPHSW, None, 1, False, lambda s: None)
+    assert "--eta" not in runner.command(runs[0], runs[0].run_file)
+    assert runner.run(runs[0])["exit_status"] == 0
+    with netCDF4.Dataset(runs[0].run_file) as d:
+        assert float(d.getncattr("eta")) == 1.0
+        assert d.getncattr("catalog_solver_settings") == "eta = 1.000000"
+        assert int(d.getncattr("completed")) == 1 and float(d.getncattr("run_days")) == 0.05
+
+
+def _variant(days=5):
+    return {"name": "default", "slug": "default", "days": days, "output_days": [days],
+            "reference": "analytic"}
 
 
 def test_expected_failure_and_thresholds():
-    c = {"id": "X", "thresholds": {"particles": 642, "l2_h": 1e-3, "expected_failure": "why"},
-         "run": {"days": 5, "output_days": [5]}, "reference": {"kind": "analytic"}}
-    v = campaign.variants(c)[0]
-    r = campaign.Run("X", v, "sph", 642, 5.0, [5.0], Path("/x"), {}, "analytic", c)
-    assert campaign.thresholds_for(r) == ({"l2_h": 1e-3}, None)
-    assert campaign.expected_failure(r) == "why"
-    r2 = campaign.Run("X", v, "sph", 2562, 5.0, [5.0], Path("/x"), {}, "analytic", c)
-    assert campaign.thresholds_for(r2)[1] == "thresholds at N642"
+    c = {"id": "X", "thresholds": {"particles": 642, "l2_h": 1e-3, "expected_failure": "why"}}
+    v = _variant()
+    r = plan.Run("X", v, "sph", 642, 5.0, [5.0], Path("/x"), "analytic", c)
+    assert verdict.thresholds_for(r) == ({"l2_h": 1e-3}, None)
+    assert verdict.expected_failure(r) == "why"
+    r2 = plan.Run("X", v, "sph", 2562, 5.0, [5.0], Path("/x"), "analytic", c)
+    assert verdict.thresholds_for(r2)[1] == "thresholds at N642"
+    r3 = plan.Run("X", v, "sph", 642, 2.0, [2.0], Path("/x"), "analytic", c)
+    assert verdict.thresholds_for(r3)[1] == "thresholds at day 5"
     row = {"status": "FAIL", "notes": []}
-    assert campaign.finish_status(row, "why")["status"] == "XFAIL"
+    assert verdict.finish_status(row, "why")["status"] == "XFAIL"
     row = {"status": "ERROR", "notes": []}
-    assert campaign.finish_status(row, "why")["status"] == "XFAIL"
+    assert verdict.finish_status(row, "why")["status"] == "XFAIL"
     row = {"status": "PASS", "notes": [], "thresholds": {}}
-    assert campaign.finish_status(row, "why")["status"] == "PASS"   # thresholds n/a
+    assert verdict.finish_status(row, "why")["status"] == "PASS"   # thresholds n/a
     row = {"status": "PASS", "notes": [], "thresholds": {"l2_h": 1e-3}}
-    assert campaign.finish_status(row, "why")["status"] == "XPASS"
+    assert verdict.finish_status(row, "why")["status"] == "XPASS"
+
+
+def test_overall_is_fail_exactly_when_a_case_fails_or_errs():
+    runs = [{"status": "PASS"}, {"status": "XFAIL"}, {"status": "PASS"}]
+    cases = [{"case": "A", "status": "PASS"}, {"case": "B", "status": "XFAIL"},
+             {"case": "C", "status": "SKIP"}]
+    assert verdict.overall(cases, runs) == {"status": "PASS", "failing_cases": [],
+                                            "run_counts": {"PASS": 2, "XFAIL": 1}}
+    for bad in ("FAIL", "ERROR"):
+        o = verdict.overall(cases + [{"case": "D", "status": bad}], runs)
+        assert o["status"] == "FAIL" and o["failing_cases"] == ["D"]
