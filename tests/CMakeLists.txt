@@ -1,9 +1,15 @@
+# Labels: unit (each test a second or two: ctest -L unit), cases (the case
+# catalog and its stored references), mpi (run under mpiexec), slow (tens
+# of seconds to minutes: ctest -LE slow leaves them out).
 include(GoogleTest)
 file(GLOB solver_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/solver/test_*.cpp)
 if(solver_tests)
   add_executable(solver_tests ${solver_tests} support/gtest_mpi_main.cpp)
   target_link_libraries(solver_tests PRIVATE sphsw_solver GTest::gtest)
-  gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
+  # Accuracy tests score their fields with the validation layer
+  # (tests/support/validate_score.hpp).
+  target_compile_definitions(solver_tests PRIVATE SPHSW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/spectral/CMakeLists.txt)
@@ -11,6 +17,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/spectral/CMakeLists.txt)
 endif()
 
 add_test(NAME cli_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_errors.sh $<TARGET_FILE:sphsw>)
+set_tests_properties(cli_contract PROPERTIES LABELS slow)
 
 # Benchmarks print figures and are not tests.
 add_executable(pair_loop_benchmark benchmarks/pair_loop_benchmark.cpp)
@@ -23,12 +30,19 @@ if(case_tests)
   add_executable(case_tests ${case_tests} support/gtest_mpi_main.cpp)
   target_link_libraries(case_tests PRIVATE sphsw_solver GTest::gtest)
   gtest_discover_tests(case_tests DISCOVERY_TIMEOUT 60)
+  # Two labels: gtest_discover_tests cannot pass a list as a property, so
+  # they are set on its list of tests (case_tests_TESTS) after discovery.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/case_tests_labels.cmake
+       "set_tests_properties(\${case_tests_TESTS} PROPERTIES LABELS \"unit;cases\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/case_tests_labels.cmake)
 endif()
 # The stored analytic references are regenerated and compared to 1e-12.
 add_test(NAME analytic_references
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cases/check_analytic_references.py
                  $<TARGET_FILE:sphsw> ${CMAKE_SOURCE_DIR}/reference/analytic)
+set_tests_properties(analytic_references PROPERTIES LABELS "cases;slow")
 add_test(NAME cases_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_cases_cli.sh $<TARGET_FILE:sphsw>)
+set_tests_properties(cases_cli PROPERTIES LABELS "unit;cases")
 
 # MPI: the parallel parts at 1, 2 and 4 ranks (tests/mpi). Each rank also
 # computes the serial answer; the parallel one must equal it bitwise.
@@ -40,13 +54,14 @@ foreach(ranks 1 2 4)
   add_test(NAME mpi_tests_${ranks}_ranks
            COMMAND ${MPIEXEC_PROGRAM} --oversubscribe -n ${ranks} $<TARGET_FILE:mpi_tests>)
   set_tests_properties(mpi_tests_${ranks}_ranks PROPERTIES
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" PROCESSORS ${ranks})
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" PROCESSORS ${ranks}
+                       LABELS mpi)
 endforeach()
 add_test(NAME mpi_w6_rank_counts_and_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_w6_rank_counts.sh $<TARGET_FILE:sphsw> ${MPIEXEC_PROGRAM}
                  ${CMAKE_CURRENT_BINARY_DIR}/mpi_w6_runs)
-set_tests_properties(mpi_w6_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200)
+set_tests_properties(mpi_w6_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200 LABELS "mpi;slow")
 add_test(NAME mpi_cases_rank_counts_and_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_cases_rank_counts.sh $<TARGET_FILE:sphsw> ${MPIEXEC_PROGRAM}
                  ${CMAKE_CURRENT_BINARY_DIR}/mpi_case_runs)
-set_tests_properties(mpi_cases_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200)
+set_tests_properties(mpi_cases_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200 LABELS "mpi;slow")

@@ -1,10 +1,12 @@
 // W2 (steady geostrophic flow) at N = 2562 for one day: the normalised
-// l2(h) on the 1-degree grid against the exact solution.
+// l2(h) on the 1-degree grid against the exact solution, measured by the
+// validation layer (tests/support/validate_score.hpp).
 #include "solver/grid_interpolation.hpp"
 #include "reference/format/lat_lon_grid.hpp"
 #include "cases/registry.hpp"
 #include "solver/run_driver.hpp"
 #include "solver/simulation.hpp"
+#include "tests/support/validate_score.hpp"
 
 #include <gtest/gtest.h>
 #include <numbers>
@@ -29,17 +31,9 @@ double w2_l2_error_after_one_day(double alpha, PressureGradient gradient) {
     sim.step(last ? remaining : remaining / n, last);
     if (last) sim.set_time(earth::day);
   }
-  const auto grid = format::LatLonGrid::one_degree(earth::radius);
-  const GridFields f = interpolate_to_grid(sim.particles(), sim.vorticity(), sim.kernel(), earth::radius, grid);
-  double num = 0, den = 0;
-  for (std::size_t a = 0; a < grid.nlat(); ++a)
-    for (std::size_t b = 0; b < grid.nlon(); ++b) {
-      const double hT = c->exact_depth(earth::day, grid.position(a, b, earth::radius));
-      const double e = f.h[grid.index(a, b)] - hT;
-      num += grid.row_area[a] * e * e;
-      den += grid.row_area[a] * hT * hT;
-    }
-  return std::sqrt(num / den);
+  const GridFields f = interpolate_to_grid(sim.particles(), sim.vorticity(), sim.kernel(), earth::radius,
+                                           test_support::one_degree());
+  return test_support::score_against_exact(f.h, f.u, f.v, *c, earth::day).l2_h;
 }
 
 } // namespace

@@ -8,9 +8,11 @@ add_executable(spectral_tests
   test_case_residuals.cpp
   test_stored_reference.cpp)
 target_link_libraries(spectral_tests PRIVATE sphsw_spectral sphsw_cases GTest::gtest_main)
+# SPHSW_SOURCE_DIR: the tests score their fields with the validation layer
+# (tests/support/validate_score.hpp).
 target_compile_definitions(spectral_tests PRIVATE
-  SPHSW_REFERENCE_DATA="${PROJECT_SOURCE_DIR}/reference/data")
-gtest_discover_tests(spectral_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+  SPHSW_REFERENCE_DATA="${PROJECT_SOURCE_DIR}/reference/data" SPHSW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(spectral_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1 LABELS unit)
 
 # The command line: bad input gives one line "sphsw-spectral: error: ..."
 # (CLI11's own message for parse errors) and a non-zero exit; the shell
@@ -18,7 +20,7 @@ gtest_discover_tests(spectral_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT 
 function(spectral_cli_rejects name pattern)
   add_test(NAME spectral_cli_${name}
            COMMAND sh -c "\"$0\" \"$@\" 2>&1; echo exit=$?" $<TARGET_FILE:sphsw-spectral> run ${ARGN})
-  set_tests_properties(spectral_cli_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${pattern}.*exit=[1-9]")
+  set_tests_properties(spectral_cli_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${pattern}.*exit=[1-9]" LABELS unit)
 endfunction()
 set(x ${CMAKE_CURRENT_BINARY_DIR}/cli_test.nc)
 spectral_cli_rejects(unknown_case "error: unknown case 'W99'" --case W99 --out ${x})
@@ -33,3 +35,4 @@ spectral_cli_rejects(not_a_spectral_case "error: case W3 is not one the spectral
 add_test(NAME spectral_cli_help COMMAND sphsw-spectral run --help)
 add_test(NAME spectral_cli_w2_run COMMAND sphsw-spectral run --case W2 --truncation 21 --days 1 --quiet
          --out ${CMAKE_CURRENT_BINARY_DIR}/w2_T21.nc)
+set_tests_properties(spectral_cli_help spectral_cli_w2_run PROPERTIES LABELS unit)

@@ -1,7 +1,8 @@
 // Steady states the model must hold: W2 (exactly representable at any T
 // >= 2, so the error is round-off) and the balanced Galewsky jet; mass to
 // round-off in every run.
-#include "tests/spectral/field_norms.hpp"
+#include "reference/spectral/spectral_model.hpp"
+#include "tests/support/validate_score.hpp"
 #include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
@@ -11,9 +12,13 @@
 namespace sphsw::spectral {
 namespace {
 
-using testing::depth_l2;
-using testing::one_degree;
-using testing::wind_l2;
+using test_support::one_degree;
+
+// l2 of the depth and the wind against the case's exact state at t, by the
+// validation layer.
+test_support::Scores exact_errors(const SynthesisedFields& f, const Case& c, double t = 0) {
+  return test_support::score_against_exact(f.depth, f.east, f.north, c, t);
+}
 
 class SteadyW2 : public ::testing::TestWithParam<double> {};
 
@@ -26,8 +31,7 @@ TEST_P(SteadyW2, HoldsToRoundOffForFiveDaysAtT42) {
   const double m0 = model.current_invariants().mass;
   model.advance_to(5 * earth::day);
   const SynthesisedFields f = model.synthesise(one_degree());
-  const double eh = depth_l2(f, [&](const Vec3& X) { return w2->exact_depth(0, X); });
-  const double ev = wind_l2(f, [&](const Vec3& X) { return w2->exact_velocity(0, X); });
+  const auto [eh, ev] = exact_errors(f, *w2);
   RecordProperty("l2_h", std::to_string(eh));
   EXPECT_LE(eh, 1e-10);
   EXPECT_LE(ev, 1e-10);
@@ -43,7 +47,7 @@ TEST(SteadyW2RK4, HoldsToRoundOffForFiveDaysAtT42) {
   SpectralModel model(*w2, {42, 900.0, Dissipation::none(), {}, TimeScheme::lawson_rk4});
   model.advance_to(5 * earth::day);
   const SynthesisedFields f = model.synthesise(one_degree());
-  EXPECT_LE(depth_l2(f, [&](const Vec3& X) { return w2->exact_depth(0, X); }), 1e-10);
+  EXPECT_LE(exact_errors(f, *w2).l2_h, 1e-10);
 }
 
 // del^4 damping at T42 (5e15 m^4/s) on W2: the l = 2 part of h decays at
@@ -55,7 +59,7 @@ TEST(SteadyW2RK4, HyperdiffusionBarelyTouchesTheLargeScales) {
   const double m0 = model.current_invariants().mass;
   model.advance_to(5 * earth::day);
   const SynthesisedFields f = model.synthesise(one_degree());
-  EXPECT_LE(depth_l2(f, [&](const Vec3& X) { return w2->exact_depth(0, X); }), 2e-5);
+  EXPECT_LE(exact_errors(f, *w2).l2_h, 2e-5);
   EXPECT_NEAR(model.current_invariants().mass / m0, 1.0, 1e-13);
 }
 
@@ -81,8 +85,7 @@ TEST(BalancedJet, StaysSteadyWithoutDissipation) {
   SpectralModel model(*gal, {85, 300.0, Dissipation::none(), {}});
   model.advance_to(earth::day);
   const SynthesisedFields f = model.synthesise(one_degree());
-  const double eh = depth_l2(f, [&](const Vec3& X) { return gal->exact_depth(0, X); });
-  const double ev = wind_l2(f, [&](const Vec3& X) { return gal->exact_velocity(0, X); });
+  const auto [eh, ev] = exact_errors(f, *gal);
   RecordProperty("l2_h", std::to_string(eh));
   EXPECT_LT(eh, 1e-6);
   EXPECT_LT(ev, 1e-4);

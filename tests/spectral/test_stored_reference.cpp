@@ -2,7 +2,8 @@
 // its output path (synthesis on the 1-degree grid) still reproduce what
 // reference/data/spectral_rerun_W5_T42.nc holds. Regenerate that file with the
 // command in docs/spectral_reference.md when the model changes on purpose.
-#include "tests/spectral/field_norms.hpp"
+#include "reference/spectral/spectral_model.hpp"
+#include "tests/support/validate_score.hpp"
 #include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
@@ -34,7 +35,7 @@ TEST(StoredReference, W5AtT42IsReproduced) {
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
   int ncid = 0;
   ASSERT_EQ(nc_open(path.c_str(), NC_NOWRITE, &ncid), NC_NOERR);
-  const auto& grid = testing::one_degree();
+  const auto& grid = test_support::one_degree();
   const double dt = attribute(ncid, "dt"), nu4 = attribute(ncid, "dissipation_coefficient");
   EXPECT_EQ(attribute(ncid, "truncation"), 42.0);
   const std::size_t times = 3;

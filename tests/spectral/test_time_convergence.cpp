@@ -2,7 +2,8 @@
 // time-dependent exact LSB solution: halving dt must divide the error by
 // about four (second order). Issue 5 asks for T63 over 5 days; the long
 // table is in convergence_study.py, this is the quick version (T42, 1 day).
-#include "tests/spectral/field_norms.hpp"
+#include "reference/spectral/spectral_model.hpp"
+#include "tests/support/validate_score.hpp"
 #include "cases/registry.hpp"
 
 #include <gtest/gtest.h>
@@ -15,8 +16,8 @@ double lsb_depth_error(double dt, TimeFilter filter = {},
   const auto lsb = make_case("LSB", {});
   SpectralModel model(*lsb, {42, dt, Dissipation::none(), filter, scheme});
   model.advance_to(earth::day);
-  const SynthesisedFields f = model.synthesise(testing::one_degree());
-  return testing::depth_l2(f, [&](const Vec3& X) { return lsb->exact_depth(earth::day, X); });
+  const SynthesisedFields f = model.synthesise(test_support::one_degree());
+  return test_support::score_against_exact(f.depth, f.east, f.north, *lsb, earth::day).l2_h;
 }
 
 TEST(TimeConvergence, SemiImplicitLeapfrogIsSecondOrderOnLSB) {
