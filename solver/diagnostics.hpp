@@ -1,5 +1,5 @@
 // Global invariants and bounds, one record per diagnostic step
-// (spec/formats.md, group "diagnostics").
+// (docs/file_contract.md, group "diagnostics").
 #pragma once
 
 #include "solver/particles.hpp"

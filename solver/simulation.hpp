@@ -1,7 +1,7 @@
 // One SPH shallow-water run of a case: particles, their neighbours, the
 // forces and the constrained time integrator.
 //
-// Equations (method.md, Cartesian form with the multiplier eliminated):
+// Equations (docs/method.md, Cartesian form with the multiplier eliminated):
 //   Dh/Dt = -h div_s u            (by the summation depth, h_i = sum m_j W_ij)
 //   Du/Dt = -f n x u - g grad_s(h + hs) - (|u|^2/a^2) X
 //   DX/Dt = u, |X| = a

@@ -1,4 +1,4 @@
-// Writer for the field files of spec/formats.md (a run's output or a stored
+// Writer for the field files of docs/file_contract.md (a run's output or a stored
 // reference): netCDF-4, CF-1.8, dimensions (time, lat, lon) on a LatLonGrid.
 //
 // Nothing appears at the final path unless the write completed: the file is

@@ -1,4 +1,4 @@
-// Provenance attributes that every field file carries (spec/formats.md):
+// Provenance attributes that every field file carries (docs/file_contract.md):
 // commit and dirty flag, compiler and flags, library versions, ranks, host,
 // UTC start and end, wall seconds and command line.
 #pragma once
