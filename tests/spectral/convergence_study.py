@@ -7,15 +7,17 @@ quotes them.
 
   nice -n 10 /usr/bin/python3 tests/spectral/convergence_study.py \
       --binary build-spectral/reference/spectral/sphsw-spectral --work /tmp/spectral-study \
-      --scheme rk4 --highest reference/data
+      --scheme rk4 --highest reference/data --peers DIR_OF_STSWM_PEER_FIELDS
 
 --scheme rk4 runs every truncation with the Lawson RK4 at its default time
 step and takes T213 from the stored references (--highest DIR holding
 W5_T213.nc and W6_T213.nc); --scheme si-leapfrog runs the
 semi-implicit leapfrog series at the W5_DT / W6_DT steps, T213 included.
 
-Normalised l2 as in W section 4, area-weighted on the 1-degree grid:
-l2(h) of the free surface h + hs against the highest truncation.
+Normalised l2 as in W section 4 (validate/norms.py), area-weighted on the
+1-degree grid: l2(h) of the free surface h + hs against the highest
+truncation. --peers names the directory of the STSWM peer fields
+(stswm_case<N>_T<T>_day<D>_1deg.nc), which the repository does not hold.
 """
 import argparse
 import math
@@ -27,11 +29,14 @@ import time
 import netCDF4
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+from validate import norms  # noqa: E402  (the project's one implementation of the norms)
+
 # Time steps per truncation: roughly dt ~ 1/T, small enough that the time
 # error stays below the truncation error (the study measures it at T213).
 W5_DT = {42: 900, 63: 600, 85: 450, 106: 360, 170: 225, 213: 180}
 W6_DT = {42: 600, 63: 400, 85: 300, 106: 240, 170: 150, 213: 120}
-PEERS = "/work/shared/peers/stswm"
+PEERS = None  # --peers
 
 
 SCHEME = "si-leapfrog"
@@ -70,11 +75,11 @@ def surface(path, day):
 
 
 def l2(a, b, area):
-    return math.sqrt((area * (a - b) ** 2).sum() / (area * b ** 2).sum())
+    return norms.scalar(a, b, area)["l2"]
 
 
 def l2_wind(u, v, ur, vr, area):
-    return math.sqrt((area * ((u - ur) ** 2 + (v - vr) ** 2)).sum() / (area * (ur ** 2 + vr ** 2)).sum())
+    return norms.vector(u, v, ur, vr, area)["l2"]
 
 
 def attrs(path, names):
@@ -217,11 +222,14 @@ def main():
     p.add_argument("--scheme", choices=["si-leapfrog", "rk4"], default="si-leapfrog")
     p.add_argument("--highest", help="directory of the stored T213 references (with --scheme rk4)")
     p.add_argument("--no-new-runs", action="store_true", help="tabulate only runs already in --work")
+    p.add_argument("--peers", help="directory of the STSWM peer fields (w5, w6 and peers parts)")
     o = p.parse_args()
-    global SCHEME, HIGHEST, NO_NEW_RUNS
-    SCHEME, HIGHEST, NO_NEW_RUNS = o.scheme, o.highest, o.no_new_runs
+    global SCHEME, HIGHEST, NO_NEW_RUNS, PEERS
+    SCHEME, HIGHEST, NO_NEW_RUNS, PEERS = o.scheme, o.highest, o.no_new_runs, o.peers
     os.makedirs(o.work, exist_ok=True)
     parts = o.only or ["lsb", "w5", "w6", "time", "peers"]
+    if PEERS is None and {"w5", "w6", "peers"} & set(parts):
+        p.error("the w5, w6 and peers parts compare with the STSWM peer fields: give --peers DIR")
     if "lsb" in parts:
         lsb_study(o.binary, o.work)
     if "w5" in parts:
