@@ -341,7 +341,9 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
   std::vector<std::pair<std::string, CLI::Option*>> table;
   for (const auto& o : setting_options()) {
     const std::string flags = "--" + o.name + (o.alias.empty() ? "" : "," + o.alias);
-    auto* opt = sub->add_option(flags, (*texts)[o.name], o.help)->default_str(o.text(defaults));
+    auto* opt = sub->add_option(flags, (*texts)[o.name], o.help)
+                    ->default_str(o.text(defaults))
+                    ->type_name(o.is_name ? "NAME" : (o.range.whole ? "INT" : "FLOAT"));
     table.emplace_back(o.name, opt);
   }
   sub->add_flag("--quiet,-q", r->quiet, "No progress output");
