@@ -11,6 +11,7 @@ from the catalog (catalog.py). Run folders:
 
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -72,6 +73,21 @@ def days_csv(days) -> str:
     return ",".join(f"{d:g}" for d in days)
 
 
+def variant_slug(v: dict) -> str:
+    """The catalog's file-name fragment of a variant (cases/catalog.cpp
+    CatalogVariant::slug). Worked out here only for a solver older than the
+    slug in `sphsw cases --json` (fe89511 and before), which a comparison of
+    commits may run."""
+    if "slug" in v:
+        return v["slug"]
+    parts = []
+    if "alpha" in v:
+        parts.append(f"alpha{float(v['alpha']):.4g}")
+    if "perturbed" in v:
+        parts.append(f"perturbed{int(bool(v['perturbed']))}")
+    return "_".join(parts) or re.sub(r"[^A-Za-z0-9.=-]+", "_", v.get("name", "default"))
+
+
 def variant_args(v: dict) -> list[str]:
     """The options selecting a variant, the same for sphsw and sphsw-spectral."""
     a = []
@@ -126,7 +142,7 @@ def plan(catalog: list[dict], tier: dict, runs_root: Path, cases: list[str] | No
             elif d == "first-output":
                 d = v["output_days"][0]
             d = float(d)
-            vfolder = runs_root / cid / v["slug"]
+            vfolder = runs_root / cid / variant_slug(v)
             for n in ladder:
                 dn = min(d, by_n.get(int(n), d))
                 runs.append(Run(cid, v, "sph", int(n), dn, output_days_for(v, dn),

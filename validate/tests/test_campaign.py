@@ -157,6 +157,11 @@ def test_tiers_file_plans_every_available_case():
         assert r.n == c["ladder"][0]
         assert r.days == c["variants"][0]["output_days"][0]
         assert r.folder.parent.name == c["variants"][0]["slug"]
+
+    # the same folder names from a solver whose catalog JSON has no slug yet
+    for c in entries:
+        for v in c["variants"]:
+            assert plan.variant_slug({k: x for k, x in v.items() if k != "slug"}) == v["slug"]
     std, _ = plan.plan(entries, tiers["standard"], Path("/nonexistent"), None, False)
     for cid in avail:
         assert len({r.n for r in std if r.case == cid}) == 3
