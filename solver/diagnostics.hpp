@@ -1,8 +1,8 @@
 // Global invariants and bounds, one record per diagnostic step
-// (spec/formats.md, group "diagnostics").
+// (docs/file_contract.md, group "diagnostics").
 #pragma once
 
-#include "particles.hpp"
+#include "solver/particles.hpp"
 
 #include <mpi.h>
 

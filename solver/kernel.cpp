@@ -1,20 +1,10 @@
-#include "kernel.hpp"
+#include "solver/kernel.hpp"
 
 #include <Eigen/Core>
 #include <numbers>
 #include <vector>
 
 namespace sphsw {
-
-KernelShape kernel_shape_from_name(const std::string& name) {
-  if (name == "wendland-c2") return KernelShape::wendland_c2;
-  if (name == "wendland-c4") return KernelShape::wendland_c4;
-  throw std::invalid_argument("unknown kernel '" + name + "' (known: wendland-c2, wendland-c4)");
-}
-
-std::string kernel_name(KernelShape shape) {
-  return shape == KernelShape::wendland_c2 ? "wendland-c2" : "wendland-c4";
-}
 
 namespace {
 // Gauss-Legendre nodes and weights on [-1, 1] by Newton iteration on P_n.

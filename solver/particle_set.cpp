@@ -1,6 +1,6 @@
-#include "particle_set.hpp"
+#include "solver/particle_set.hpp"
 
-#include "neighbour_grid.hpp"
+#include "solver/neighbour_grid.hpp"
 
 #include <array>
 #include <cmath>
@@ -10,21 +10,6 @@
 #include <stdexcept>
 
 namespace sphsw {
-
-PointSetKind point_set_kind_from_name(const std::string& name) {
-  if (name == "auto") return PointSetKind::automatic;
-  if (name == "icosahedral") return PointSetKind::icosahedral;
-  if (name == "fibonacci") return PointSetKind::fibonacci;
-  throw std::invalid_argument("unknown particle set '" + name + "' (known: auto, icosahedral, fibonacci)");
-}
-
-std::string point_set_name(PointSetKind kind) {
-  switch (kind) {
-  case PointSetKind::icosahedral: return "icosahedral";
-  case PointSetKind::fibonacci: return "fibonacci";
-  default: return "auto";
-  }
-}
 
 bool is_icosahedral_count(std::size_t n, int* refinements) {
   if (n < 12 || (n - 2) % 10 != 0) return false;

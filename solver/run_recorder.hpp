@@ -1,11 +1,11 @@
 // Collects what a run writes: grid fields and particle snapshots at each
 // output time and the diagnostics series, then writes the run file
-// (spec/formats.md: field file plus groups "particles" and "diagnostics").
+// (docs/file_contract.md: field file plus groups "particles" and "diagnostics").
 #pragma once
 
-#include "diagnostics.hpp"
-#include "field_file.hpp"
-#include "simulation.hpp"
+#include "solver/diagnostics.hpp"
+#include "reference/format/field_file.hpp"
+#include "solver/simulation.hpp"
 
 #include <string>
 #include <vector>

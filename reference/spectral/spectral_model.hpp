@@ -1,17 +1,17 @@
 // The spectral transform shallow water model as one object: a case's
 // initial state at truncation T, integrated by the semi-implicit leapfrog
 // with the chosen dissipation, and its fields synthesised exactly at the
-// points of any ring grid (the 1-degree output grid of spec/formats.md).
+// points of any ring grid (the 1-degree output grid of docs/file_contract.md).
 #pragma once
 
-#include "case.hpp"
-#include "dissipation.hpp"
-#include "harmonic_transform.hpp"
-#include "initial_state.hpp"
-#include "invariants.hpp"
-#include "lat_lon_grid.hpp"
-#include "semi_implicit_leapfrog.hpp"
-#include "time_stepper.hpp"
+#include "cases/case.hpp"
+#include "reference/spectral/dissipation.hpp"
+#include "reference/spectral/harmonic_transform.hpp"
+#include "reference/spectral/initial_state.hpp"
+#include "reference/spectral/invariants.hpp"
+#include "reference/format/lat_lon_grid.hpp"
+#include "reference/spectral/semi_implicit_leapfrog.hpp"
+#include "reference/spectral/time_stepper.hpp"
 
 #include <memory>
 
@@ -32,9 +32,10 @@ struct ModelConfig {
 
 std::string scheme_name(TimeScheme s);
 
-// Dissipation the references use unless told otherwise: STSWM's del^4 for
-// W5 and W6, Galewsky's nu = 1e5 m^2/s Laplacian for GAL, none for the
-// cases with an exact solution (W2, LSB), where any would be an error.
+// Dissipation the references use unless told otherwise: the case's catalog
+// [spectral] table says which (STSWM's del^4 for W5 and W6, Galewsky's
+// nu = 1e5 m^2/s Laplacian for GAL, none for the cases with an exact
+// solution, W2 and LSB, where any would be an error).
 Dissipation default_dissipation(const Case& c, int truncation);
 
 // A time step rounded down to a divisor of one day, so that every

@@ -1,10 +1,10 @@
 // Kernel normalisation on the sphere, and what the summation depth does
 // with a constant depth.
-#include "kernel.hpp"
-#include "mass_fit.hpp"
-#include "neighbour_list.hpp"
-#include "pair_interactions.hpp"
-#include "particle_set.hpp"
+#include "solver/kernel.hpp"
+#include "solver/mass_fit.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/pair_interactions.hpp"
+#include "solver/particle_set.hpp"
 
 #include <gtest/gtest.h>
 #include <numbers>
@@ -47,7 +47,7 @@ TEST(Kernel, NormalisedOnTheSphere) {
   for (auto shape : {KernelShape::wendland_c2, KernelShape::wendland_c4})
     for (double support : {50e3, 600e3, 3000e3}) {
       const SphericalKernel k(shape, support, a);
-      EXPECT_NEAR(sphere_integral(k), 1.0, 1e-9) << kernel_name(shape) << " R = " << support;
+      EXPECT_NEAR(sphere_integral(k), 1.0, 1e-9) << kernel_shapes.name(shape) << " R = " << support;
     }
 }
 

@@ -2,8 +2,9 @@
 
 The repository holds this validate/ package (the ruler), a one-case catalog,
 a one-run tier and a fake solver: a Python script that the repository's
-CMakeLists "builds" by copying it, and that writes run files of the file
-contract whose depth error is a constant of the script. Commits change that
+CMakeLists "builds" by copying it (with its catalog directory), that prints
+its catalog as `sphsw cases --json` does, and that writes run files of the
+file contract whose depth error is a constant of the script. Commits change that
 constant (better, worse, by round-off, not at all) or the solver's options,
 and the comparisons go through everything a real one does: worktrees per
 commit, cmake, the campaign's command line, scoring, classes, exit status,
@@ -27,13 +28,34 @@ pytestmark = pytest.mark.skipif(not shutil.which("git") or not shutil.which("cma
                                 reason="needs git and cmake")
 
 FAKE_SOLVER = r'''#!/usr/bin/python3
-"""A fake sphsw: `run` and `reference` write files of the file contract."""
-import argparse, datetime, sys
+"""A fake sphsw: `run` and `reference` write files of the file contract;
+`cases --json` prints the catalog as the real one does (docs/cases.md); a
+run applies the catalog's [solver] settings itself, refusing unknown ones."""
+import argparse, datetime, json, os, sys, tomllib
+from pathlib import Path
 import numpy as np, netCDF4
 
 ERROR = 1.0e-3          # the depth error of this "scheme"
 OPTIONS = []            # options this version knows, besides the common ones
+CATALOG = os.environ.get("SPHSW_CATALOG_DIR") or "@CMAKE_SOURCE_DIR@/cases"
 
+def catalog():
+    out = []
+    for f in sorted(Path(CATALOG).glob("*.toml")):
+        c = tomllib.loads(f.read_text())
+        out.append({"id": c["id"], "title": c["title"], "source": c["source"], "file": str(f),
+                    "reference": c["reference"]["kind"], "available": True, "reason": "",
+                    "physics": c["physics"], "parameters": {}, "days": c["run"]["days"],
+                    "output_days": c["run"]["output_days"], "ladder": c["resolution"]["ladder"],
+                    "variants": [dict(v, slug=f"alpha{v['alpha']:.4g}", perturbed=False,
+                                      days=c["run"]["days"], output_days=c["run"]["output_days"],
+                                      reference=c["reference"]["kind"]) for v in c["variants"]],
+                    "thresholds": {}, "solver": c.get("solver", {}), "spectral": None})
+    return out
+
+if sys.argv[1:3] == ["cases", "--json"]:
+    print(json.dumps(catalog()))
+    sys.exit(0)
 p = argparse.ArgumentParser()
 p.add_argument("command")
 p.add_argument("-q", action="store_true")
@@ -43,6 +65,11 @@ p.add_argument("--output-days"); p.add_argument("--out")
 for o in OPTIONS:
     p.add_argument(o)
 a = p.parse_args()      # an unknown option: exit 2 with a usage error, as CLI11 does
+if a.command == "run":
+    for k in next(c for c in catalog() if c["id"] == a.case)["solver"]:
+        if "--" + k.replace("_", "-") not in OPTIONS:
+            sys.exit(f"sphsw: error: unknown option --{k.replace('_', '-')} "
+                     f"(catalog [solver] {k})")
 days = [float(x) for x in a.output_days.split(",")]
 nlat, nlon = 180, 360
 lat_b = np.linspace(-90, 90, nlat + 1); lon_b = np.linspace(0, 360, nlon + 1)
@@ -86,9 +113,8 @@ with netCDF4.Dataset(a.out, "w") as d:
 
 CMAKE = """cmake_minimum_required(VERSION 3.16)
 project(fake NONE)
-add_custom_target(sphsw ALL
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/solver
-  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_SOURCE_DIR}/solver/sphsw.py ${CMAKE_BINARY_DIR}/solver/sphsw)
+configure_file(solver/sphsw.py ${CMAKE_BINARY_DIR}/solver/sphsw @ONLY)
+add_custom_target(sphsw ALL)
 """
 
 CASE = """id = "W2"
