@@ -78,7 +78,8 @@ def main(a) -> int:
     runs_root = Path(a.out).resolve() / key
     campaign_id = a.campaign_id or f"{a.tier}-{key}"
     report_dir = Path(a.report_dir).resolve() / campaign_id
-    entries = catalog.load(sphsw, cases_dir)
+    # validate compare plans both sides with HEAD's solver's reading of the catalog
+    entries = catalog.load(Path(a.catalog_sphsw) if a.catalog_sphsw else sphsw, cases_dir)
     cases = [c for c in a.cases.split(",") if c] if a.cases else None
     particles = [int(x) for x in a.particles.split(",")] if a.particles else None
     runs, skipped = plan.plan(entries, tier, runs_root, cases, spectral_ok, particles, a.days)
@@ -208,6 +209,10 @@ def add_parser(sub) -> None:
                                         "through sphsw cases --json and given to every run")
     p.add_argument("--reference-dir", help="stored references (default reference/)")
     p.add_argument("--sphsw", help="solver (default build/solver/sphsw)")
+    p.add_argument("--catalog-sphsw", metavar="SPHSW",
+                   help="the solver whose `sphsw cases --json` plans the runs (default: --sphsw); "
+                        "validate compare gives HEAD's, so that an older BASE solver runs the "
+                        "runs HEAD's reading of the catalog plans")
     p.add_argument("--spectral", help="spectral model (default build/reference/spectral/sphsw-spectral)")
     p.add_argument("--no-spectral", action="store_true", help="do not run the spectral model")
     p.add_argument("--no-report", action="store_true", help="metrics only, no report")

@@ -253,8 +253,10 @@ def classify(b: dict | None, h: dict | None, tol: Tolerance, same_files=None) ->
     if same:
         rc.cls = "identical"
         if b.get("status") != h.get("status"):
+            why = "; ".join(h.get("reasons") or b.get("reasons") or [])
             rc.notes.append(f"status {b.get('status')} -> {h.get('status')} with the same "
-                            f"values: the rulers differ (catalog or scoring), not the solver")
+                            f"values: from the files' attributes or the rulers, not the "
+                            f"values" + (f" ({why})" if why else ""))
         return rc
     if not scored(b) or not scored(h):
         rc.cls = "failed"

@@ -15,7 +15,8 @@ Each side that is not a baseline runs the tier (smoke by default) with the
 campaign's command line (`python3 -m validate campaign`), its own sphsw and
 sphsw-spectral, and HEAD's ruler: HEAD's validate/ package (scoring,
 statuses), tiers.toml, catalog (cases/, also as $SPHSW_CATALOG_DIR for the
-solvers, which read it) and stored references (reference/). The analytic
+solvers, which read it; the runs are planned from HEAD's solver's reading of
+it, --catalog-sphsw) and stored references (reference/). The analytic
 references are HEAD's too: where BASE's `sphsw reference` made a different
 file, HEAD's is put in its place and BASE is rescored. When HEAD is a
 baseline, BASE is judged by the checkout this command runs in.
@@ -155,6 +156,7 @@ class Ruler:
     catalog: dict[str, dict]         # case id -> catalog table
     digest: str                      # of the parsed catalog
     legacy: bool = False             # campaign without --runs-key
+    catalog_sphsw: bool = False      # campaign with --catalog-sphsw
 
 
 def read_catalog(root: Path) -> dict[str, dict]:
@@ -189,7 +191,8 @@ def read_ruler(root: Path, state: str, what: str) -> Ruler:
                                text=True).stdout
     if "--tier" not in help_text:
         raise ValidationError(f"{root}: `python3 -m validate campaign --help` does not run there")
-    return Ruler(root, state, what, tiers, catalog, digest[:8], "--runs-key" not in help_text)
+    return Ruler(root, state, what, tiers, catalog, digest[:8], "--runs-key" not in help_text,
+                 "--catalog-sphsw" in help_text)
 
 
 def campaign_env(ruler_root: Path) -> dict:
@@ -202,8 +205,10 @@ def campaign_env(ruler_root: Path) -> dict:
 # ---------------------------------------------------------------- campaigns
 
 def run_campaign(side: Side, ruler: Ruler, cache: Path, tier: str, cases: list[str] | None,
-                 jobs: int, repeat: int, log) -> dict:
-    """Run (or reuse) the tier for one side; returns its metrics."""
+                 jobs: int, repeat: int, log, planner: Path | None = None) -> dict:
+    """Run (or reuse) the tier for one side; returns its metrics. planner: the solver
+    whose reading of the catalog plans the runs (HEAD's), where the campaign has
+    --catalog-sphsw (since the campaign reads the catalog through the solver)."""
     key = f"{side.state}-{ruler.digest}" + ("" if repeat == 1 else f"-r{repeat}")
     cid = f"{key}-{tier}" + (f"-{'+'.join(cases)}" if cases else "")
     report_dir = cache / "campaigns" / ruler.state
@@ -216,6 +221,8 @@ def run_campaign(side: Side, ruler: Ruler, cache: Path, tier: str, cases: list[s
     else:
         cmd += ["--out", str(cache / "runs"), "--runs-key", key]
     cmd += ["--spectral", str(side.build.spectral)] if side.build.spectral else ["--no-spectral"]
+    if planner is not None and ruler.catalog_sphsw:
+        cmd += ["--catalog-sphsw", str(planner)]
     if cases:
         cmd += ["--cases", ",".join(cases)]
     if jobs:
@@ -400,11 +407,12 @@ def main(a) -> int:
             if s.build.error:
                 s.error = s.build.error
                 log(f"[{s.role}] {s.error} (log {s.build.log})")
+    planner = head.build.sphsw if head.build and not head.error else None
     for i in range(1, a.repeat + 1):
         for s in (head, base):
             if s.kind == "baseline" or s.error:
                 continue
-            m = run_campaign(s, ruler, cache, tier, cases, a.jobs, i, log)
+            m = run_campaign(s, ruler, cache, tier, cases, a.jobs, i, log, planner)
             if i == 1:
                 s.metrics, s.metrics_path = m, Path(m["_path"])
                 s.made = sum(1 for r in m["runs"] if not r.get("reused"))
@@ -414,7 +422,7 @@ def main(a) -> int:
             s.campaign_seconds += m["_seconds"]
     if base.kind != "baseline" and not base.error and head.metrics is not None:
         if harmonise_references(base, head, log):
-            m = run_campaign(base, ruler, cache, tier, cases, a.jobs, 1, log)
+            m = run_campaign(base, ruler, cache, tier, cases, a.jobs, 1, log, planner)
             base.metrics, base.metrics_path = m, Path(m["_path"])
             base.campaign_seconds += m["_seconds"]
 

@@ -182,6 +182,9 @@ def repo(tmp_path_factory):
         'OPTIONS = []', 'OPTIONS = ["--new-option"]')
     revs["option"] = commit(r, "solver option, used by the catalog", new_option,
                             CASE + "[solver]\nnew_option = 2\n")
+    revs["reads_ladder_otherwise"] = commit(
+        r, "an older catalog reader: another ladder",
+        FAKE_SOLVER.replace('"ladder": c["resolution"]["ladder"]', '"ladder": [2562]'))
     (r / "CMakeLists.txt").write_text(CMAKE.replace("project(fake NONE)", "project(fake NONE"))
     revs["broken"] = commit(r, "a CMakeLists that does not configure")
     (r / "CMakeLists.txt").write_text(CMAKE)
@@ -267,6 +270,15 @@ def test_a_side_that_does_not_build_fails_every_run(repo):
     assert rc == 1 and run["class"] == "failed"
     assert res["head"]["error"].startswith(f"build of {revs['broken'][:12]} failed")
     assert any(n.startswith("HEAD: build of") for n in run["notes"])
+
+
+def test_heads_reading_of_the_catalog_plans_both_sides(repo):
+    """BASE's solver reads the catalog otherwise (its `cases --json` gives another
+    ladder): the runs are still those HEAD's solver plans, so they match."""
+    r, revs = repo
+    rc, res, _ = run_json(r, revs["reads_ladder_otherwise"], revs["better"])
+    assert rc == 0 and [(x["resolution"], x["class"]) for x in res["runs"]] == [
+        ("N642", "improved")]
 
 
 def test_stored_baseline_against_a_revision(repo):
