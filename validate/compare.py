@@ -324,6 +324,32 @@ def same_files(b: dict, h: dict):
     return False, f"values differ in {', '.join(names[:4])}{more}"
 
 
+# Run-file attributes that record a run's scheme settings (sphsw run): a
+# difference means the two sides did not run the same settings (e.g. a BASE
+# solver that predates the catalog's [solver] settings being applied by the
+# solver itself runs with its defaults), which the reader must know.
+SETTING_ATTRIBUTES = ("eta", "cfl", "kernel", "pressure_gradient", "viscosity_alpha",
+                      "viscosity_beta", "viscosity_switch", "particle_set", "contact_radius",
+                      "contact_strength", "skin", "diagnostics_every")
+
+
+def settings_note(b: dict, h: dict) -> str | None:
+    import netCDF4
+    values = []
+    for row in (b, h):
+        f = row.get("run_file")
+        if not f or not Path(f).exists():
+            return None
+        try:
+            with netCDF4.Dataset(f) as d:
+                values.append({k: d.getncattr(k) for k in SETTING_ATTRIBUTES if k in d.ncattrs()})
+        except OSError:
+            return None
+    diff = [f"{k} {values[0][k]} -> {values[1][k]}" for k in SETTING_ATTRIBUTES
+            if k in values[0] and k in values[1] and str(values[0][k]) != str(values[1][k])]
+    return f"run settings differ: {', '.join(diff)}" if diff else None
+
+
 def rewritten(row: dict, path: str) -> str | None:
     """A note if the file is not the one the row was scored from (a later run
     replaced it: its start time differs from the row's provenance)."""
@@ -439,6 +465,9 @@ def main(a) -> int:
                 rc.notes.append(f"{s.role.upper()}: {s.error}")
         if rc.base and rc.head:
             rc.notes += reference_notes(rc.base, rc.head)
+            note = settings_note(rc.base, rc.head)
+            if note:
+                rc.notes.append(note)
     comparison.runs.sort(key=lambda r: classify.CLASSES.index(r.cls))
 
     result = compare_report.result(comparison, base, head, ruler, tier, cases, a.repeat,
