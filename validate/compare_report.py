@@ -197,6 +197,17 @@ def largest_text(r: dict) -> str:
     return ""
 
 
+def unchanged_notes(res: dict) -> list[tuple[str, int]]:
+    """The distinct notes of the identical and roundoff runs, with their counts."""
+    counts: dict[str, int] = {}
+    for r in res["runs"]:
+        if r["class"] not in classify.CHANGED:
+            for n in r["notes"]:
+                if not n.startswith("values differ"):
+                    counts[n] = counts.get(n, 0) + 1
+    return list(counts.items())
+
+
 # ---------------------------------------------------------------- terminal
 
 def terminal(res: dict) -> str:
@@ -224,6 +235,11 @@ def terminal(res: dict) -> str:
         lines.append("")
         for r, n in notes:
             lines.append(f"  {run_label(r)}: {n}")
+    unchanged = unchanged_notes(res)
+    if unchanged:
+        lines.append("")
+        for n, k in unchanged:
+            lines.append(f"  {k} unchanged run(s): {n}")
     lines += ["", speed_summary(res), res["overall"]["summary"],
               f"took {res['timing']['wall_seconds']:.0f} s"]
     return "\n".join(lines)
@@ -286,7 +302,8 @@ def markdown(res: dict) -> str:
                                                   f"{roundoff_text(lc)})" if lc else "") + "."]
     ident = o["counts"].get("identical", 0)
     if ident:
-        out += ["", f"{ident} run(s) bitwise identical."]
+        out += ["", f"{ident} run(s) bitwise identical." + "".join(
+            f" {n} ({k} of them)." for n, k in unchanged_notes(res))]
     out += ["", speed_summary(res) + ".", "", "<details><summary>Commits, ruler, machine"
             "</summary>", "", "| | |", "|---|---|"]
     for k, v in provenance(res):
