@@ -9,6 +9,8 @@ add_library(sphsw_solver STATIC
   neighbour_list.cpp
   particles.cpp
   pair_interactions.cpp
+  mls_reconstruction.cpp
+  remapping.cpp
   mass_fit.cpp
   diagnostics.cpp
   simulation.cpp

@@ -1,5 +1,6 @@
 #include "solver/grid_interpolation.hpp"
 
+#include "solver/mls_reconstruction.hpp"
 #include "solver/neighbour_grid.hpp"
 
 #include <cmath>
@@ -7,9 +8,54 @@
 
 namespace sphsw {
 
+namespace {
+
+GridFields mls_to_grid(const Particles& p, const std::vector<double>& zeta, const SphericalKernel& kernel,
+                       double radius, const format::LatLonGrid& grid, double smoothing_length) {
+  const std::size_t n = p.owned;
+  std::vector<Vec3> unit(n);
+  for (std::size_t j = 0; j < n; ++j) unit[j] = p.position(j) / radius;
+  const MlsReconstruction mls(unit, kernel, radius, smoothing_length, 2);
+  const bool have_zeta = zeta.size() >= n;
+  GridFields out;
+  out.h.resize(grid.size());
+  out.u.resize(grid.size());
+  out.v.resize(grid.size());
+  out.zeta.resize(grid.size());
+  std::vector<std::uint32_t> index;
+  std::vector<double> weight;
+  for (std::size_t a = 0; a < grid.nlat(); ++a) {
+    for (std::size_t b = 0; b < grid.nlon(); ++b) {
+      const std::size_t k = grid.index(a, b);
+      if (!mls.weights(grid.position(a, b, 1.0), index, weight)) {
+        // A hole in the particle set: NaN fails the validation loudly.
+        out.h[k] = out.u[k] = out.v[k] = out.zeta[k] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
+      double h = 0, z = 0;
+      Vec3 U = Vec3::Zero();
+      for (std::size_t t = 0; t < index.size(); ++t) {
+        const std::size_t j = index[t];
+        h += weight[t] * p.h[j];
+        U += weight[t] * p.velocity(j);
+        if (have_zeta) z += weight[t] * zeta[j];
+      }
+      out.h[k] = h;
+      out.u[k] = U.dot(grid.east(a, b));
+      out.v[k] = U.dot(grid.north(a, b));
+      out.zeta[k] = have_zeta ? z : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  return out;
+}
+
+} // namespace
+
 GridFields interpolate_to_grid(const Particles& p, const std::vector<double>& zeta,
                                const SphericalKernel& kernel, double radius,
-                               const format::LatLonGrid& grid, const std::vector<double>* given_volume) {
+                               const format::LatLonGrid& grid, OutputReconstruction how,
+                               double smoothing_length, const std::vector<double>* given_volume) {
+  if (how == OutputReconstruction::mls) return mls_to_grid(p, zeta, kernel, radius, grid, smoothing_length);
   const std::size_t n = p.owned;
   std::vector<double> ux(n), uy(n), uz(n), volume(n);
   for (std::size_t j = 0; j < n; ++j) {

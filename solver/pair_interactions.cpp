@@ -1,9 +1,11 @@
 #include "solver/pair_interactions.hpp"
 
 #include "solver/geometry.hpp"
+#include "solver/local_polynomial_fit.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <stdexcept>
 
 namespace sphsw {
 
@@ -51,6 +53,66 @@ void summation_depth(const Particles& p, const NeighbourList& list, const Spheri
   }
 }
 
+void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
+                                    PairGeometry& g) {
+  const std::size_t pairs = g.pairs();
+  g.gx.assign(pairs, 0.0);
+  g.gy.assign(pairs, 0.0);
+  g.gz.assign(pairs, 0.0);
+  g.fit_fallbacks = 0;
+  const double inv_a = 1.0 / radius;
+  const double inv_s = radius / smoothing_length; // tangent coordinates in units of H
+  std::vector<double> xi, eta;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const TangentFrame frame(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) * inv_a);
+    const std::size_t begin = g.start[i], end = g.start[i + 1];
+    xi.resize(end - begin);
+    eta.resize(end - begin);
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t j = g.index[k];
+      const Eigen::Vector3d d = Eigen::Vector3d(p.x[j], p.y[j], p.z[j]) * inv_a - frame.n;
+      xi[k - begin] = d.dot(frame.e1) * inv_s;
+      eta[k - begin] = d.dot(frame.e2) * inv_s;
+    }
+    // The requested degree, or the highest one the neighbourhood supports.
+    for (int order = degree; order >= 1; --order) {
+      LocalPolynomialFit fit(order, false);
+      for (std::size_t k = begin; k < end; ++k) fit.add(xi[k - begin], eta[k - begin], g.w[k]);
+      if (!fit.solve()) {
+        ++g.fit_fallbacks;
+        continue;
+      }
+      const auto z1 = fit.dual(fit.xi_term()), z2 = fit.dual(fit.eta_term());
+      double phi[LocalPolynomialFit::max_terms];
+      for (std::size_t k = begin; k < end; ++k) {
+        fit.basis(xi[k - begin], eta[k - begin], phi);
+        double c1 = 0, c2 = 0;
+        for (int t = 0; t < fit.terms(); ++t) {
+          c1 += phi[t] * z1(t);
+          c2 += phi[t] * z2(t);
+        }
+        const Eigen::Vector3d gk = (g.w[k] / smoothing_length) * (c1 * frame.e1 + c2 * frame.e2);
+        g.gx[k] = gk.x();
+        g.gy[k] = gk.y();
+        g.gz[k] = gk.z();
+      }
+      break;
+    }
+  }
+}
+
+void surface_divergence(const Particles& p, const PairGeometry& g, std::vector<double>& divergence) {
+  divergence.assign(p.owned, 0.0);
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    double sum = 0;
+    for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
+      const std::size_t j = g.index[k];
+      sum += g.gx[k] * (p.u[j] - p.u[i]) + g.gy[k] * (p.v[j] - p.v[i]) + g.gz[k] * (p.w[j] - p.w[i]);
+    }
+    divergence[i] = sum;
+  }
+}
+
 Eigen::SparseMatrix<double> kernel_matrix(const Particles& p, const NeighbourList& list,
                                           const SphericalKernel& kernel, double radius) {
   std::vector<Eigen::Triplet<double>> entries;
@@ -88,6 +150,9 @@ void pair_forces(const Particles& p, const PairGeometry& g,
   if (reconstruct) out.velocity_gradient.assign(9 * p.owned, 0.0);
   const double inv_a = 1.0 / radius;
   const bool corrected = s.gradient == PressureGradient::corrected;
+  const bool least_squares = s.gradient == PressureGradient::least_squares;
+  if (least_squares && g.gx.size() != g.pairs())
+    throw std::logic_error("pair_forces: the least-squares gradient weights are not computed");
   const bool viscous = s.viscosity_alpha > 0 || s.viscosity_beta > 0;
   const double H = s.smoothing_length, eps_h2 = 0.01 * H * H;
   const bool contact = s.contact_radius > 0 && s.contact_strength > 0;
@@ -104,6 +169,10 @@ void pair_forces(const Particles& p, const PairGeometry& g,
     double sx = 0, sy = 0, sz = 0, bx = 0, by = 0, bz = 0, vx = 0, vy = 0, vz = 0;
     double mxx = 0, mxy = 0, mxz = 0, myy = 0, myz = 0, mzz = 0;
     Eigen::Matrix3d T = Eigen::Matrix3d::Zero();
+    // Least squares: the gradient of h + hs (lx) and the velocity gradient
+    // GL(b, c) = d u_c / d x_b, both from the weights g_ij.
+    double lx = 0, ly = 0, lz = 0;
+    Eigen::Matrix3d GL = Eigen::Matrix3d::Zero();
     for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
       const double q = g.dw_over_sin[k];
       const std::size_t j = g.index[k];
@@ -111,7 +180,14 @@ void pair_forces(const Particles& p, const PairGeometry& g,
       const double xj = p.x[j] * inv_a, yj = p.y[j] * inv_a, zj = p.z[j] * inv_a;
       const double ex = c * xi - xj, ey = c * yi - yj, ez = c * zi - zj; // grad_i W_ij = q e
       const double mj = p.m[j], Vj = mj / p.h[j];
-      if (corrected || need_gradient) {
+      if (least_squares) {
+        const double df = p.h[j] - hi + (bottom ? bottom[j] - bi : 0.0);
+        lx += g.gx[k] * df; ly += g.gy[k] * df; lz += g.gz[k] * df;
+        if (need_gradient)
+          GL.noalias() += Eigen::Vector3d(g.gx[k], g.gy[k], g.gz[k]) *
+                          Eigen::RowVector3d(p.u[j] - p.u[i], p.v[j] - p.v[i], p.w[j] - p.w[i]);
+      }
+      if (!least_squares && (corrected || need_gradient)) {
         // M = sum_j V_j d_ij (x) grad_i W_ij with d_ij = -a e_ij (the tangent
         // projection of X_j - X_i): M = -a sum_j V_j q e e^T, SPD since q < 0.
         const double f = -radius * Vj * q;
@@ -122,7 +198,7 @@ void pair_forces(const Particles& p, const PairGeometry& g,
         // The free surface h + hs, differenced.
         const double f = Vj * (p.h[j] - hi + (bottom ? bottom[j] - bi : 0.0)) * q;
         bx += f * ex; by += f * ey; bz += f * ez;
-      } else {
+      } else if (!least_squares) {
         // grad of the summation depth, plus the difference form for hs.
         const double f = (mj + (bottom ? Vj * (bottom[j] - bi) : 0.0)) * q;
         sx += f * ex; sy += f * ey; sz += f * ez;
@@ -166,7 +242,7 @@ void pair_forces(const Particles& p, const PairGeometry& g,
             vx += f * ex; vy += f * ey; vz += f * ez;
           }
         }
-        if (need_gradient) {
+        if (need_gradient && !least_squares) {
           const Eigen::Vector3d grad(q * ex, q * ey, q * ez);
           T.noalias() += (Vj * grad) * Eigen::RowVector3d(-dux, -duy, -duz);
         }
@@ -174,7 +250,7 @@ void pair_forces(const Particles& p, const PairGeometry& g,
     }
     const Eigen::Vector3d n(xi, yi, zi);
     Eigen::Matrix3d L = Eigen::Matrix3d::Zero();
-    if (corrected || need_gradient) {
+    if (!least_squares && (corrected || need_gradient)) {
       // M has n in its null space; adding n n^T makes it invertible without
       // changing its action on tangent vectors.
       Eigen::Matrix3d M;
@@ -182,7 +258,8 @@ void pair_forces(const Particles& p, const PairGeometry& g,
       L = (M + n * n.transpose()).inverse();
     }
     Eigen::Vector3d a;
-    if (corrected) a = -s.gravity * (L * Eigen::Vector3d(bx, by, bz));
+    if (least_squares) a = -s.gravity * Eigen::Vector3d(lx, ly, lz);
+    else if (corrected) a = -s.gravity * (L * Eigen::Vector3d(bx, by, bz));
     else a = -s.gravity * Eigen::Vector3d(sx, sy, sz);
     a -= Eigen::Vector3d(vx, vy, vz);
     a -= a.dot(n) * n; // tangent to round-off
@@ -190,7 +267,7 @@ void pair_forces(const Particles& p, const PairGeometry& g,
     out.ay[i] = a.y();
     out.az[i] = a.z();
     if (need_gradient) {
-      const Eigen::Matrix3d G = L * T; // G_bc ~ d u_c / d x_b
+      const Eigen::Matrix3d G = least_squares ? GL : Eigen::Matrix3d(L * T); // G_bc ~ d u_c / d x_b
       const double zeta = n.x() * (G(1, 2) - G(2, 1)) + n.y() * (G(2, 0) - G(0, 2)) + n.z() * (G(0, 1) - G(1, 0));
       if (s.want_vorticity) out.zeta[i] = zeta;
       if (balsara) {

@@ -27,6 +27,12 @@ struct PairGeometry {
   std::vector<double> cos_angle;   // c_ij
   std::vector<double> w;           // W(r_ij)
   std::vector<double> dw_over_sin; // q_ij = W'(r_ij) / s_ij
+  // Least-squares gradient weights (least_squares_gradient_weights()):
+  // grad_s f_i = sum_j g_ij (f_j - f_i), g_ij tangent at i [1/m]. Empty
+  // unless the scheme uses them.
+  std::vector<double> gx, gy, gz;
+  // Particles whose fit fell back to a lower degree (singular normal matrix).
+  std::size_t fit_fallbacks = 0;
   std::size_t pairs() const { return index.size(); }
 };
 
@@ -35,13 +41,28 @@ struct PairGeometry {
 void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
                      double radius, PairGeometry& geometry, std::vector<double>& depth);
 
+// The weights g_ij of the least-squares gradient of degree 'degree' (1-3)
+// for the pairs of 'geometry': a weighted fit of f_j - f_i by a polynomial
+// in the tangent-plane coordinates at i (local_polynomial_fit.hpp), weights
+// W(r_ij). Consistent to O(H^degree) for any regular arrangement, unlike
+// the SPH sums, whose error at a fixed neighbour count does not shrink once
+// the particles are disordered (docs/solver.md). Fills geometry.gx/gy/gz.
+void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
+                                    PairGeometry& geometry);
+
+// Surface divergence of the velocity at the owned particles by the
+// least-squares weights: div_s u_i = sum_j g_ij . (u_j - u_i), the trace of
+// the tangent gradient of the Cartesian components (exact for tangent u: the
+// curvature term u . n vanishes).
+void surface_divergence(const Particles& p, const PairGeometry& geometry, std::vector<double>& divergence);
+
 // Kernel matrix A_ij = W(r_ij) over owned particles (self included), for the
 // mass fit A m = h.
 Eigen::SparseMatrix<double> kernel_matrix(const Particles& p, const NeighbourList& list,
                                           const SphericalKernel& kernel, double radius);
 
 struct ForceSettings {
-  PressureGradient gradient = PressureGradient::corrected;
+  PressureGradient gradient = PressureGradient::corrected; // least_squares needs geometry.gx/gy/gz
   double gravity = 9.80616;
   double viscosity_alpha = 0, viscosity_beta = 0;
   double smoothing_length = 1; // H [m], the scale in the viscosity's mu_ij

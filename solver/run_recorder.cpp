@@ -36,6 +36,7 @@ void RunRecorder::record_output(const Simulation& sim) {
   p.u = all.u; p.v = all.v; p.w = all.w;
   p.m = all.m; p.h = all.h;
   const GridFields f = interpolate_to_grid(p, all.zeta, sim.kernel(), earth::radius, grid_,
+                                           sim.settings().scheme.output, sim.smoothing_length(),
                                            all.volume.empty() ? nullptr : &all.volume);
   if (all.zeta.empty()) sim_has_no_vorticity_ = true;
   times_.push_back(sim.time());

@@ -81,6 +81,15 @@ std::vector<SettingOption> make_options() {
                               [](auto& s) -> auto& { return s.simulation.scheme.eta; }));
   all.push_back(name_option("gradient", "pressure_gradient", "Pressure gradient", pressure_gradients,
                             [](auto& s) -> auto& { return s.simulation.scheme.gradient; }));
+  all.push_back(name_option("depth", "depth_equation", "Depth equation", depth_equations,
+                            [](auto& s) -> auto& { return s.simulation.scheme.depth; }));
+  all.push_back(number_option("remap-every", "remap_every",
+                              "Steps between remappings onto the reference particle set (0: never)",
+                              {0.0, NumberRange{}.high, false, false, true},
+                              [](auto& s) -> auto& { return s.simulation.scheme.remap_every; }));
+  all.push_back(name_option("output-reconstruction", "output_reconstruction",
+                            "Reconstruction of the output fields on the grid", output_reconstructions,
+                            [](auto& s) -> auto& { return s.simulation.scheme.output; }));
   all.push_back(number_option("viscosity", "viscosity_alpha", "Artificial viscosity alpha (0 switches it off)",
                               non_negative, [](auto& s) -> auto& { return s.simulation.scheme.viscosity_alpha; }));
   all.push_back(number_option("viscosity-beta", "viscosity_beta", "Artificial viscosity beta", non_negative,

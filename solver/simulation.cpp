@@ -2,6 +2,7 @@
 
 #include "solver/geometry.hpp"
 #include "solver/neighbour_grid.hpp"
+#include "solver/remapping.hpp"
 #include "solver/run_settings.hpp"
 
 #include <algorithm>
@@ -17,6 +18,9 @@ Simulation::Simulation(const Case& c, SimulationSettings s)
       radius_(earth::radius), gravity_(earth::gravity),
       exchange_(std::make_unique<ParticleExchange>(s.communicator)) {
   check_settings(s); // the option table's ranges (run_settings.hpp)
+  if (terms_.momentum && s.scheme.depth == DepthEquation::continuity &&
+      s.scheme.gradient != PressureGradient::least_squares)
+    throw std::invalid_argument("--depth continuity needs --gradient least-squares (for its divergence)");
   const double spacing = radius_ * std::sqrt(4 * std::numbers::pi / static_cast<double>(s.particles));
   spacing_ = spacing;
   H_ = s.scheme.eta * spacing;
@@ -39,15 +43,7 @@ InitialisationReport Simulation::initialise() {
     p_.set_position(i, X);
     p_.set_velocity(i, tangent_part(case_.velocity(X), points[i]));
   }
-  // Sort by neighbour-grid cell so that neighbours are near in memory.
-  {
-    const NeighbourGrid grid(points, kernel_->support() / radius_);
-    std::vector<std::size_t> cell(n), order(n);
-    for (std::size_t i = 0; i < n; ++i) cell[i] = grid.cell_of(points[i]);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cell[a] < cell[b]; });
-    p_.permute(order);
-  }
+  order_by_cell(points);
   list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
   report.smoothing_length = H_;
   report.support = kernel_->support();
@@ -68,14 +64,23 @@ InitialisationReport Simulation::initialise() {
     distribute({{&volume_, 1}});
     return report;
   }
-  std::vector<double> target(n);
-  for (std::size_t i = 0; i < n; ++i) target[i] = case_.depth(p_.position(i));
-  report.mass_fit = fit_masses(p_, list_, *kernel_, radius_, target);
+  const bool continuity = settings_.scheme.depth == DepthEquation::continuity;
+  if (continuity || settings_.scheme.remap_every > 0)
+    reference_ = make_reference_set(n, settings_.point_set, *kernel_, radius_, settings_.scheme.skin);
+  if (continuity) {
+    // The depth is carried, so it starts exact; m_i = V_i h_i.
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.h[i] = case_.depth(p_.position(i));
+      p_.m[i] = reference_.volume[static_cast<std::size_t>(p_.id[i])] * p_.h[i];
+    }
+    report.mass_fit = reference_.volume_fit;
+  } else {
+    std::vector<double> target(n);
+    for (std::size_t i = 0; i < n; ++i) target[i] = case_.depth(p_.position(i));
+    report.mass_fit = fit_masses(p_, list_, *kernel_, radius_, target);
+  }
   distribute({});
-  evaluate_forces(true);
-  lagged_ready_ = true;
-  exchange_->update_ghosts(lagged_fields());
-  evaluate_forces(true); // again, now with the switch's input of this state
+  evaluate_initial_forces(true);
   unsigned long long pairs = geometry_.pairs();
   MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
   report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
@@ -134,8 +139,12 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
   }
   lagged_ready_ = true;
   distribute(fields);
-  std::vector<double> depth; // the pair count only: h is the snapshot's
+  if (settings_.scheme.depth == DepthEquation::continuity || settings_.scheme.remap_every > 0)
+    reference_ = make_reference_set(n, settings_.point_set, *kernel_, radius_, settings_.scheme.skin);
+  std::vector<double> depth; // the pair geometry (and count) only: h is the snapshot's
   summation_depth(p_, list_, *kernel_, radius_, geometry_, depth);
+  if (settings_.scheme.gradient == PressureGradient::least_squares)
+    least_squares_gradient_weights(p_, radius_, H_, 3, geometry_); // the next step's first depth update uses them
   unsigned long long pairs = geometry_.pairs();
   MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
   report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
@@ -235,12 +244,85 @@ double Simulation::stable_time_step() const {
   return settings_.cfl * H_ / fastest;
 }
 
+void Simulation::order_by_cell(const std::vector<Vec3>& points) {
+  const std::size_t n = points.size();
+  const NeighbourGrid grid(points, kernel_->support() / radius_);
+  std::vector<std::size_t> cell(n), order(n);
+  for (std::size_t i = 0; i < n; ++i) cell[i] = grid.cell_of(points[i]);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cell[a] < cell[b]; });
+  p_.permute(order);
+}
+
+void Simulation::update_pairs() {
+  const bool continuity = settings_.scheme.depth == DepthEquation::continuity;
+  summation_depth(p_, list_, *kernel_, radius_, geometry_, continuity ? summed_depth_ : p_.h);
+  if (settings_.scheme.gradient == PressureGradient::least_squares) {
+    // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error
+    // from 1.0e-2 (corrected SPH) to 5.0e-5 (docs/solver.md).
+    least_squares_gradient_weights(p_, radius_, H_, 3, geometry_);
+    gradient_fallbacks_ += geometry_.fit_fallbacks;
+  }
+}
+
+void Simulation::carry_depth(double dt) {
+  surface_divergence(p_, geometry_, divergence_);
+  for (std::size_t i = 0; i < p_.owned; ++i) p_.h[i] *= std::exp(-divergence_[i] * dt);
+}
+
+void Simulation::evaluate_initial_forces(bool want_vorticity) {
+  update_pairs();
+  evaluate_forces(want_vorticity);
+  lagged_ready_ = true;
+  const auto lagged = lagged_fields();
+  if (lagged.empty()) return; // a second evaluation would repeat the first
+  exchange_->update_ghosts(lagged);
+  evaluate_forces(want_vorticity); // again, now with the switch's input of this state
+}
+
+void Simulation::remap(bool want_vorticity) {
+  // Every particle on every rank, in id order (replicated, like the set-up):
+  // the new state then does not depend on the decomposition.
+  const auto fields = particle_fields(p_);
+  std::vector<std::int64_t> ids;
+  std::vector<std::vector<double>> g;
+  exchange_->gather(p_, fields, 0, ids, g);
+  const std::size_t n = global_particles_;
+  ids.resize(n);
+  g.resize(fields.size());
+  MPI_Bcast(ids.data(), static_cast<int>(n), MPI_INT64_T, 0, settings_.communicator);
+  for (auto& a : g) {
+    a.resize(n);
+    MPI_Bcast(a.data(), static_cast<int>(n), MPI_DOUBLE, 0, settings_.communicator);
+  }
+  Particles flow;
+  flow.resize(n);
+  flow.owned = n;
+  flow.id = ids;
+  std::vector<double>* into[] = {&flow.x, &flow.y, &flow.z, &flow.u, &flow.v, &flow.w, &flow.m, &flow.h};
+  for (std::size_t k = 0; k < fields.size(); ++k) *into[k] = std::move(g[k]);
+  std::vector<double> flow_bottom, reference_bottom;
+  if (terms_.topography) {
+    for (std::size_t j = 0; j < n; ++j) flow_bottom.push_back(case_.topography(flow.position(j)));
+    for (const Vec3& q : reference_.points) reference_bottom.push_back(case_.topography(radius_ * q));
+  }
+  RemapOutcome outcome;
+  p_ = remap_to_reference_set(flow, reference_, *kernel_, radius_, H_, settings_.scheme.skin,
+                              settings_.scheme.depth == DepthEquation::summation, flow_bottom, reference_bottom,
+                              outcome);
+  ++remaps_;
+  remap_mass_correction_ = std::max(remap_mass_correction_, std::abs(1.0 - outcome.mass_scale));
+  order_by_cell(reference_.points);
+  lagged_ready_ = false;
+  distribute({});
+  evaluate_initial_forces(want_vorticity);
+}
+
 void Simulation::evaluate_forces(bool want_vorticity) {
   if (terms_.topography) {
     bottom_.resize(p_.size());
     for (std::size_t i = 0; i < p_.size(); ++i) bottom_[i] = case_.topography(p_.position(i));
   }
-  summation_depth(p_, list_, *kernel_, radius_, geometry_, p_.h);
   exchange_->update_ghosts({{&p_.h, 1}});
   ForceSettings fs;
   fs.gradient = settings_.scheme.gradient;
@@ -320,7 +402,15 @@ void Simulation::step(double dt, bool want_vorticity) {
     ++steps_;
     return;
   }
+  const bool continuity = settings_.scheme.depth == DepthEquation::continuity;
   kick(0.5 * dt);
+  if (continuity) {
+    // Depth over the first half step with u^(n+1/2) at the pairs of x^n, the
+    // second half below at those of x^(n+1): symmetric in time, so second
+    // order (a one-sided update was first order, measured).
+    exchange_->update_ghosts({{&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}});
+    carry_depth(0.5 * dt);
+  }
   drift(dt);
   // One rank's particles moving too far invalidates every rank's lists (the
   // ghosts are its particles): rebuild together.
@@ -335,10 +425,15 @@ void Simulation::step(double dt, bool want_vorticity) {
     for (const auto& f : lagged_fields()) fields.push_back(f);
     exchange_->update_ghosts(fields);
   }
+  update_pairs();
+  if (continuity) carry_depth(0.5 * dt);
   evaluate_forces(want_vorticity);
   kick(0.5 * dt);
   time_ += dt;
   ++steps_;
+  // On the run's global step count, so a restarted run remaps where the
+  // unsplit one does.
+  if (settings_.scheme.remap_every > 0 && steps_ % settings_.scheme.remap_every == 0) remap(want_vorticity);
   double fastest = 0;
   for (std::size_t i = 0; i < p_.owned; ++i)
     fastest = std::max(fastest, std::sqrt(gravity_ * std::max(p_.h[i], 0.0)) + p_.velocity(i).norm());

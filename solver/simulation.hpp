@@ -2,14 +2,16 @@
 // forces and the constrained time integrator.
 //
 // Equations (docs/method.md, Cartesian form with the multiplier eliminated):
-//   Dh/Dt = -h div_s u            (by the summation depth, h_i = sum m_j W_ij)
+//   Dh/Dt = -h div_s u            (carried along the path with the least-squares
+//                                  divergence, or the summation depth h_i = sum m_j W_ij)
 //   Du/Dt = -f n x u - g grad_s(h + hs) - (|u|^2/a^2) X
 //   DX/Dt = u, |X| = a
 // Integration is kick-drift-kick: each half kick rotates u about n for the
 // Coriolis term (its exact solution) around a kick by the tangent force; the
 // drift is the exact geodesic motion with parallel transport, which carries
 // the centripetal multiplier term. The scheme is time-reversible for a fixed
-// step and keeps |X| = a and X . u = 0 to round-off.
+// step and keeps |X| = a and X . u = 0 to round-off. Every remap_every
+// steps the flow is remapped onto the reference set (remapping.hpp).
 //
 // Advection-only cases (terms().momentum == false, W1): no SPH forces and no
 // summation depth. Each particle moves with the prescribed wind
@@ -38,6 +40,7 @@
 #include "solver/particle_set.hpp"
 #include "solver/particle_snapshot.hpp"
 #include "solver/particles.hpp"
+#include "solver/remapping.hpp"
 #include "solver/sph_scheme.hpp"
 
 #include <mpi.h>
@@ -99,6 +102,13 @@ public:
   // Communication figures of this rank, and the rebuilds and re-balancings.
   ExchangeStatistics exchange_statistics() const { return exchange_->statistics(); }
   long rebuilds() const { return rebuilds_; }
+  // Remappings onto the reference set so far, and the largest |1 - s| of
+  // their mass scale factors s (remapping.hpp).
+  long remaps() const { return remaps_; }
+  double largest_remap_mass_correction() const { return remap_mass_correction_; }
+  // Least-squares gradient fits of this rank's particles that fell back to
+  // a lower degree, summed over the run's pair updates.
+  std::size_t gradient_fit_fallbacks() const { return gradient_fallbacks_; }
   const std::vector<double>& vorticity() const { return forces_.zeta; }
   // Particle volumes of an advection-only run; empty otherwise (V_i = m_i / h_i).
   const std::vector<double>& volumes() const { return volume_; }
@@ -120,7 +130,22 @@ private:
   void redistribute();
   std::vector<ParticleField> lagged_fields();
   double search_angle() const;
+  // The pair geometry of the current positions (and the summation depth,
+  // or for the continuity depth only the kernel sums), and the least-squares
+  // gradient weights when the scheme uses them.
+  void update_pairs();
+  // Forces of the current pairs; refreshes the ghosts' depths first.
   void evaluate_forces(bool want_vorticity);
+  // First and then the lagged viscosity-switch inputs (initialisation and
+  // after a remap).
+  void evaluate_initial_forces(bool want_vorticity);
+  // Continuity depth over dt: h_i <- h_i exp(-div_s u_i dt), div_s u_i of
+  // the current velocities at the current pairs (owned particles).
+  void carry_depth(double dt);
+  void remap(bool want_vorticity);
+  // Sorts the (replicated) particles by neighbour-grid cell, so that
+  // neighbours are near in memory; unit_points: their positions / a.
+  void order_by_cell(const std::vector<Vec3>& unit_points);
   void kick(double dt);
   void drift(double dt);
   void advect(double dt); // advection-only cases: RK4 in the prescribed wind
@@ -143,6 +168,11 @@ private:
   PairForces forces_;
   std::vector<double> ax_, ay_, az_; // total tangent acceleration (no Coriolis)
   std::vector<double> volume_;       // advection-only cases: V_i
+  std::vector<double> summed_depth_, divergence_; // continuity depth: scratch
+  ReferenceSet reference_;           // when remapping or carrying the depth
+  long remaps_ = 0;
+  double remap_mass_correction_ = 0;
+  std::size_t gradient_fallbacks_ = 0;
   double time_ = 0;
   long steps_ = 0;
   double last_cfl_ = 0;

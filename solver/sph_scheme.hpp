@@ -21,10 +21,45 @@ enum class PressureGradient {
   // renormalisation L_i = (sum_j V_j d_ij (x) grad_i W_ij)^-1: exact for
   // linear fields, so it converges, but it is not conservative.
   corrected,
+  // -g sum_j g_ij ((h + hs)_j - (h + hs)_i) with the weights of a cubic
+  // least-squares fit in the tangent plane (pair_interactions.hpp):
+  // consistent to O(H^3) on any regular arrangement, ordered or not. Also
+  // gives the divergence of the continuity depth and the vorticity.
+  least_squares,
 };
 
-inline const Names<PressureGradient> pressure_gradients{"pressure gradient", {{PressureGradient::symmetric, "symmetric"},
-                                                                             {PressureGradient::corrected, "corrected"}}};
+inline const Names<PressureGradient> pressure_gradients{"pressure gradient",
+                                                        {{PressureGradient::least_squares, "least-squares"},
+                                                         {PressureGradient::corrected, "corrected"},
+                                                         {PressureGradient::symmetric, "symmetric"}}};
+
+// How the depth of a particle is known.
+enum class DepthEquation {
+  // h_i = sum_j m_j W_ij: the SPH density. On a disordered set its implied
+  // divergence carries a zeroth-order error that does not shrink with N
+  // (docs/solver.md, the W6 study).
+  summation,
+  // Dh/Dt = -h div_s u integrated along the particle path, with the
+  // least-squares divergence; the mass m_i = h_i V_i of each particle stays
+  // constant. Needs the least-squares gradient.
+  continuity,
+};
+
+inline const Names<DepthEquation> depth_equations{"depth equation", {{DepthEquation::continuity, "continuity"},
+                                                                     {DepthEquation::summation, "summation"}}};
+
+// How particle values become fields on the output grid.
+enum class OutputReconstruction {
+  // Quadratic moving least squares (first-order consistent and exact for
+  // quadratics): at N = 10242 it cuts W1's interpolation error 7x against
+  // Shepard (docs/solver.md).
+  mls,
+  // Normalised SPH (Shepard) interpolation: exact for constants only.
+  shepard,
+};
+
+inline const Names<OutputReconstruction> output_reconstructions{
+    "output reconstruction", {{OutputReconstruction::mls, "mls"}, {OutputReconstruction::shepard, "shepard"}}};
 
 // What limits the artificial viscosity to where it is needed.
 enum class ViscositySwitch {
@@ -50,11 +85,20 @@ struct SchemeOptions {
   KernelShape kernel = KernelShape::wendland_c2;
   // Smoothing length H = eta * mean spacing, support R = 2 H.
   double eta = 1.5;
-  PressureGradient gradient = PressureGradient::corrected;
+  PressureGradient gradient = PressureGradient::least_squares;
+  DepthEquation depth = DepthEquation::continuity;
+  // Steps between remappings of the flow onto the reference particle set
+  // (solver/remapping.hpp; 0: never, purely Lagrangian). Between two, the
+  // particles carry the flow. 10 by the W6 measurements of docs/solver.md:
+  // 20 was more accurate over 3 days but 40 went unstable by day 0.6.
+  int remap_every = 10;
+  OutputReconstruction output = OutputReconstruction::mls;
   // Monaghan artificial viscosity on the chord velocity difference; it
   // vanishes exactly for any rigid rotation, so steady solid-body states
-  // (W2, W5 at t = 0) feel none of it. alpha = beta = 0 switches it off.
-  double viscosity_alpha = 1.0;
+  // (W2, W5 at t = 0) feel none of it. alpha = beta = 0 switches it off
+  // (the default: with the remapping, the least-squares scheme needs no
+  // viscosity, and with it W6 lost its wave to damping).
+  double viscosity_alpha = 0.0;
   double viscosity_beta = 0.0;
   ViscositySwitch viscosity_switch = ViscositySwitch::reconstruction;
   // Short-range contact repulsion between particles closer than
@@ -72,5 +116,19 @@ struct SchemeOptions {
   // 0.3 ran 10 % faster than 0.15 (rebuilds every 4 steps instead of 2).
   double skin = 0.3;
 };
+
+// The default scheme until the least-squares, continuity and remapping
+// scheme replaced it (docs/solver.md): summation depth, corrected gradient,
+// switched viscosity, no remapping, Shepard output. Kept for comparisons and
+// for the tests of its own properties.
+inline SchemeOptions summation_sph_scheme(PressureGradient gradient = PressureGradient::corrected) {
+  SchemeOptions s;
+  s.gradient = gradient;
+  s.depth = DepthEquation::summation;
+  s.remap_every = 0;
+  s.output = OutputReconstruction::shepard;
+  s.viscosity_alpha = 1.0;
+  return s;
+}
 
 } // namespace sphsw

@@ -211,6 +211,9 @@ void add_parallel_figures(const Simulation& sim, const RunSummary& summary, form
     a.text[std::string("rank_") + names[k]] = list; // one value per rank
   }
   a.numbers["neighbour_list_rebuilds"] = static_cast<double>(sim.rebuilds());
+  a.numbers["remaps"] = static_cast<double>(sim.remaps());
+  a.numbers["remap_largest_mass_correction"] = sim.largest_remap_mass_correction();
+  a.numbers["gradient_fit_fallbacks_rank0"] = static_cast<double>(sim.gradient_fit_fallbacks());
   if (talk && ranks > 1)
     for (int r = 0; r < ranks; ++r) {
       const double* f = &all[K * r];

@@ -4,6 +4,7 @@
 #include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
+#include <cstdio>
 
 using namespace sphsw;
 
@@ -68,8 +69,8 @@ Drifts run_100_steps(const Case& c, SchemeOptions scheme) {
 
 TEST(Conservation, SymmetricFormWithDissipationKeepsEverything) {
   const NonRotating c;
-  SchemeOptions scheme;
-  scheme.gradient = PressureGradient::symmetric;
+  // The summation depth with the symmetric form (no remapping).
+  SchemeOptions scheme = summation_sph_scheme(PressureGradient::symmetric);
   scheme.viscosity_alpha = 1.0; // dissipation included, with its default switch
   scheme.viscosity_beta = 2.0;
   const Drifts d = run_100_steps(c, scheme);
@@ -85,7 +86,8 @@ TEST(Conservation, SymmetricFormWithDissipationKeepsEverything) {
 
 TEST(Conservation, CorrectedFormDriftIsBounded) {
   const NonRotating c;
-  SchemeOptions scheme; // the default: corrected gradient, switched viscosity
+  // The summation depth, corrected gradient, switched viscosity.
+  SchemeOptions scheme = summation_sph_scheme();
   const Drifts d = run_100_steps(c, scheme);
   EXPECT_LE(d.mass, 1e-14);
   EXPECT_LE(d.radius, 1e-15);
@@ -93,9 +95,29 @@ TEST(Conservation, CorrectedFormDriftIsBounded) {
   // L_i bends the pair force off the great circle, so angular momentum is
   // not an invariant. Without rotation W6's depth is far from balance and
   // drives strong gravity waves, so the torque error is large here: 100
-  // steps of the default scheme changed the angular momentum by 1.545e-2 of
+  // steps of this scheme changed the angular momentum by 1.545e-2 of
   // sum m |X||u| (measured, N = 2562). The bound is twice that, so a change
   // that makes the scheme less conservative is caught.
   EXPECT_LE(d.angular_momentum, 3.1e-2);
   EXPECT_GT(d.angular_momentum, 1e-12); // it really is non-conservative
+}
+
+TEST(Conservation, DefaultSchemeKeepsMassThroughItsRemaps) {
+  // The default: continuity depth, least-squares gradient, a remap onto the
+  // reference set every 10 steps (10 remaps in 100 steps).
+  const NonRotating c;
+  const Drifts d = run_100_steps(c, SchemeOptions{});
+  std::printf("default scheme, 100 steps: mass %.2e, radius %.2e, tangency %.2e, angular momentum %.3e\n", d.mass,
+              d.radius, d.tangency, d.angular_momentum);
+  // Between remaps the masses are constant; each remap scales the new masses
+  // to the old total (remapping.hpp), so only the round-off of 10 rescalings
+  // and sums of 2562 terms is left: measured 8.9e-15. The bound 1e-13 is
+  // 11 times that and 10 times tighter than the 1e-12 the scheme promises.
+  EXPECT_LE(d.mass, 1e-13);
+  EXPECT_LE(d.radius, 1e-15);
+  EXPECT_LE(d.tangency, 1e-14);
+  // Not an invariant of the least-squares force or of the remap: measured
+  // 3.0e-4 of sum m |X||u| (a fiftieth of the corrected form's 1.5e-2
+  // above); the bound is twice the measurement.
+  EXPECT_LE(d.angular_momentum, 6e-4);
 }

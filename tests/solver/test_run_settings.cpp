@@ -43,8 +43,11 @@ TEST(RunSettings, AttributesRecordEveryRecordedOptionAndRestoreIt) {
   add_settings_attributes(s, a);
   EXPECT_EQ(a.numbers.at("particles"), 2562.0);
   EXPECT_EQ(a.text.at("viscosity_switch"), "balsara");
-  EXPECT_EQ(a.text.at("pressure_gradient"), "corrected");
-  EXPECT_EQ(a.numbers.at("viscosity_alpha"), 1.0);
+  EXPECT_EQ(a.text.at("pressure_gradient"), "least-squares");
+  EXPECT_EQ(a.text.at("depth_equation"), "continuity");
+  EXPECT_EQ(a.numbers.at("remap_every"), 10.0);
+  EXPECT_EQ(a.text.at("output_reconstruction"), "mls");
+  EXPECT_EQ(a.numbers.at("viscosity_alpha"), 0.0);
   EXPECT_EQ(a.numbers.at("diagnostics_every"), 7.0);
   EXPECT_FALSE(a.numbers.count("rebalance_every")); // not recorded: the results do not depend on it
   RunSettings restored;

@@ -5,6 +5,7 @@
 #include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
+#include <cstdio>
 
 using namespace sphsw;
 
@@ -34,11 +35,11 @@ private:
   std::unique_ptr<Case> mountain_;
 };
 
-double max_speed_after(int steps, PressureGradient gradient) {
+double max_speed_after(int steps, const SchemeOptions& scheme) {
   const LakeAtRest c;
   SimulationSettings s;
   s.particles = 2562;
-  s.scheme.gradient = gradient;
+  s.scheme = scheme;
   Simulation sim(c, s);
   sim.initialise();
   for (int k = 0; k < steps; ++k) sim.step(sim.stable_time_step());
@@ -57,7 +58,7 @@ TEST(TopographyBalance, CorrectedFormKeepsTheLakeAtRest) {
   // imbalance of even 1e-6 of the cone's slope force (g * 2000 m / 2200 km)
   // would reach 1e-5 m/s in 50 steps of ~400 s; the bound 1e-9 m/s sits
   // between the two.
-  EXPECT_LT(max_speed_after(50, PressureGradient::corrected), 1e-9);
+  EXPECT_LT(max_speed_after(50, summation_sph_scheme(PressureGradient::corrected)), 1e-9);
 }
 
 TEST(TopographyBalance, SymmetricFormStaysNearRest) {
@@ -67,5 +68,14 @@ TEST(TopographyBalance, SymmetricFormStaysNearRest) {
   // rest: measured max speed after 50 steps 1.32 m/s at N = 2562, against
   // W5's 20 m/s wind. The bound is twice that, so it cannot get worse
   // unnoticed.
-  EXPECT_LT(max_speed_after(50, PressureGradient::symmetric), 2.7);
+  EXPECT_LT(max_speed_after(50, summation_sph_scheme(PressureGradient::symmetric)), 2.7);
+}
+
+TEST(TopographyBalance, DefaultSchemeKeepsTheLakeAtRest) {
+  // The carried depth starts exact (h_i = 5960 m - hs_i), the least-squares
+  // gradient of the constant h + hs is round-off, and the remaps rebuild the
+  // free surface h + hs (remapping.hpp), which stays constant.
+  const double v = max_speed_after(50, SchemeOptions{});
+  std::printf("default scheme: max speed after 50 steps %.3e m/s\n", v);
+  EXPECT_LT(v, 1e-9); // the bound of the corrected form above, for the same reason
 }

@@ -1,0 +1,55 @@
+#include "solver/mls_reconstruction.hpp"
+
+#include "solver/local_polynomial_fit.hpp"
+
+#include <cmath>
+
+namespace sphsw {
+
+MlsReconstruction::MlsReconstruction(const std::vector<Vec3>& unit_points, const SphericalKernel& kernel,
+                                     double radius, double smoothing_length, int degree)
+    : points_(unit_points), kernel_(kernel), radius_(radius), smoothing_length_(smoothing_length),
+      degree_(degree), search_(unit_points, kernel.support() / radius) {}
+
+bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index,
+                                std::vector<double>& weight) const {
+  index.clear();
+  weight.clear();
+  std::vector<double> w, xi, eta;
+  const TangentFrame frame(q);
+  const double inv_s = radius_ / smoothing_length_;
+  search_.for_each_within(q, kernel_.support() / radius_, [&](std::size_t j) {
+    const Vec3& p = points_[j];
+    const double wj = kernel_.value(radius_ * std::atan2(q.cross(p).norm(), q.dot(p)));
+    if (!(wj > 0)) return;
+    index.push_back(static_cast<std::uint32_t>(j));
+    w.push_back(wj);
+    const Vec3 d = p - q;
+    xi.push_back(d.dot(frame.e1) * inv_s);
+    eta.push_back(d.dot(frame.e2) * inv_s);
+  });
+  if (index.empty()) return false;
+  weight.assign(index.size(), 0.0);
+  for (int order = degree_; order >= 1; --order) {
+    LocalPolynomialFit fit(order, true);
+    for (std::size_t k = 0; k < index.size(); ++k) fit.add(xi[k], eta[k], w[k]);
+    if (!fit.solve()) continue;
+    if (order < degree_) ++fallbacks_;
+    const auto z = fit.dual(fit.constant_term());
+    double phi[LocalPolynomialFit::max_terms];
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      fit.basis(xi[k], eta[k], phi);
+      double c = 0;
+      for (int t = 0; t < fit.terms(); ++t) c += phi[t] * z(t);
+      weight[k] = w[k] * c;
+    }
+    return true;
+  }
+  ++fallbacks_;
+  double total = 0;
+  for (double x : w) total += x;
+  for (std::size_t k = 0; k < index.size(); ++k) weight[k] = w[k] / total;
+  return true;
+}
+
+} // namespace sphsw

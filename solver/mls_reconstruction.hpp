@@ -1,0 +1,49 @@
+// Values of a particle field at arbitrary points of the sphere by moving
+// least squares (MLS): at a query point q, the weighted least-squares
+// polynomial of degree D (1-3) in the tangent-plane coordinates at q
+// (local_polynomial_fit.hpp) through the particle values within the kernel
+// support, weights W(r_qj), evaluated at q. Exact for polynomials of degree
+// D in those coordinates, so the error is O(H^(D+1)) on any regular
+// arrangement; the Shepard sum sum_j V_j f_j W_qj / sum_j V_j W_qj it
+// replaces is exact for constants only.
+//
+// Used for the output grid (grid_interpolation.cpp) and the remapping onto
+// the reference set (remapping.cpp). A query whose neighbourhood cannot
+// carry the degree (too few particles, or on a curve) falls back to the next
+// lower degree, then to Shepard weights.
+#pragma once
+
+#include "solver/kernel.hpp"
+#include "solver/neighbour_grid.hpp"
+#include "solver/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace sphsw {
+
+class MlsReconstruction {
+public:
+  // unit_points: the particles' unit position vectors (kept by reference:
+  // they must outlive this object).
+  MlsReconstruction(const std::vector<Vec3>& unit_points, const SphericalKernel& kernel, double radius,
+                    double smoothing_length, int degree);
+
+  // The particles within the support of unit_query and the weight of each
+  // in the value there: f(q) = sum_k weight[k] f_{index[k]}. Weights sum to 1
+  // (the constant is in the basis). Returns false when no particle is near.
+  bool weights(const Vec3& unit_query, std::vector<std::uint32_t>& index, std::vector<double>& weight) const;
+
+  // Queries that fell back below the requested degree.
+  std::size_t fallbacks() const { return fallbacks_; }
+
+private:
+  const std::vector<Vec3>& points_;
+  const SphericalKernel& kernel_;
+  double radius_, smoothing_length_;
+  int degree_;
+  NeighbourGrid search_;
+  mutable std::size_t fallbacks_ = 0;
+};
+
+} // namespace sphsw

@@ -1,0 +1,213 @@
+// The consistent operators of the default scheme: the least-squares
+// gradient and divergence (pair_interactions.hpp), the MLS reconstruction
+// (mls_reconstruction.hpp) and the remapping (remapping.hpp). Each is
+// checked against an exact field on the sphere at N = 2562 and 10242 and
+// must converge at its design order in H (H halves when N quadruples): the
+// property the SPH sums lack on disordered sets (docs/solver.md).
+#include "solver/geometry.hpp"
+#include "solver/kernel.hpp"
+#include "solver/mls_reconstruction.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/pair_interactions.hpp"
+#include "solver/particle_set.hpp"
+#include "solver/remapping.hpp"
+
+#include <gtest/gtest.h>
+#include <cmath>
+#include <numbers>
+#include <cstdio>
+#include <random>
+
+using namespace sphsw;
+
+namespace {
+constexpr double a = 6.37122e6;
+
+// A smooth field with structure at several wavenumbers, and its exact
+// surface gradient: the tangent part of the Cartesian gradient of the same
+// formula in R^3 (any extension off the sphere gives the same tangent part).
+double field(const Vec3& n) { return n.x() * n.y() + std::pow(n.z(), 3) + 0.5 * std::sin(3 * n.x()); }
+Vec3 field_gradient(const Vec3& n) {
+  const Vec3 g(n.y() + 1.5 * std::cos(3 * n.x()), n.x(), 3 * n.z() * n.z());
+  return tangent_part(g, n) / a;
+}
+
+struct OperatorSetup {
+  Particles p;
+  NeighbourList list;
+  PairGeometry geometry;
+  double H = 0;
+  std::unique_ptr<SphericalKernel> kernel;
+};
+
+// Particles of the set, optionally each moved by 'jitter' spacings in a
+// random tangent direction (a disordered arrangement), with u = velocity(n).
+template <class Velocity>
+OperatorSetup make_setup(std::size_t n, double jitter, Velocity velocity) {
+  OperatorSetup s;
+  const auto pts = quasi_uniform_points(n, PointSetKind::automatic);
+  const double spacing = a * std::sqrt(4 * std::numbers::pi / static_cast<double>(n));
+  s.H = 1.5 * spacing;
+  s.kernel = std::make_unique<SphericalKernel>(KernelShape::wendland_c2, 2 * s.H, a);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  s.p.resize(pts.size());
+  s.p.owned = pts.size();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    Vec3 q = pts[i];
+    if (jitter > 0) {
+      const Vec3 d = tangent_part(Vec3(normal(rng), normal(rng), normal(rng)), q).normalized();
+      q = (q + jitter * spacing / a * d).normalized();
+    }
+    s.p.id[i] = static_cast<std::int64_t>(i);
+    s.p.set_position(i, a * q);
+    s.p.set_velocity(i, tangent_part(velocity(q), q));
+    s.p.m[i] = 1.0;
+    s.p.h[i] = field(q);
+  }
+  s.list.build(s.p, s.kernel->support(), 0.3, a);
+  std::vector<double> unused;
+  summation_depth(s.p, s.list, *s.kernel, a, s.geometry, unused);
+  least_squares_gradient_weights(s.p, a, s.H, 3, s.geometry);
+  return s;
+}
+
+Vec3 zero_velocity(const Vec3&) { return Vec3::Zero(); }
+
+// rms over particles of |grad f_i - exact| / rms |exact|.
+double gradient_error(std::size_t n, double jitter) {
+  const OperatorSetup s = make_setup(n, jitter, zero_velocity);
+  double err = 0, norm = 0;
+  for (std::size_t i = 0; i < s.p.owned; ++i) {
+    Vec3 g = Vec3::Zero();
+    for (std::size_t k = s.geometry.start[i]; k < s.geometry.start[i + 1]; ++k)
+      g += Vec3(s.geometry.gx[k], s.geometry.gy[k], s.geometry.gz[k]) * (s.p.h[s.geometry.index[k]] - s.p.h[i]);
+    const Vec3 exact = field_gradient(s.p.position(i) / a);
+    err += (g - exact).squaredNorm();
+    norm += exact.squaredNorm();
+  }
+  return std::sqrt(err / norm);
+}
+
+// H halves from 2562 to 10242; prints the figures (ctest -V shows them).
+double order(double coarse, double fine) {
+  std::printf("errors %.3e %.3e, order %.2f\n", coarse, fine, std::log2(coarse / fine));
+  return std::log2(coarse / fine);
+}
+} // namespace
+
+TEST(LeastSquaresGradient, ThirdOrderOnTheQuasiUniformSet) {
+  const double e1 = gradient_error(2562, 0), e2 = gradient_error(10242, 0);
+  // Cubic fit: O(H^3). Measured 5.1e-5 and 3.8e-6 (order 3.75: the
+  // icosahedral set's symmetry cancels part of the leading term); the bound
+  // 2.7 fails for any second-order operator (the corrected SPH gradient).
+  EXPECT_GT(order(e1, e2), 2.7) << e1 << " " << e2;
+  EXPECT_LT(e2, 1e-4);
+}
+
+TEST(LeastSquaresGradient, StaysThirdOrderOnADisorderedSet) {
+  // 30 % of the spacing at random: the SPH sums lose their consistency here,
+  // the least-squares fit does not (measured 2.2e-4, 2.7e-5: order 3.0).
+  const double e1 = gradient_error(2562, 0.3), e2 = gradient_error(10242, 0.3);
+  EXPECT_GT(order(e1, e2), 2.7) << e1 << " " << e2;
+}
+
+TEST(LeastSquaresDivergence, ConvergesForADivergentTangentField) {
+  // u = P e_z: div_s u = -2 n_z / a on the sphere of radius a. Measured
+  // 1.9e-5, 1.2e-6 (order 4.0: the field is a low-degree polynomial).
+  auto u = [](const Vec3&) { return Vec3(0, 0, 1); };
+  double e[2];
+  int k = 0;
+  for (std::size_t n : {2562, 10242}) {
+    const OperatorSetup s = make_setup(n, 0.3, u);
+    std::vector<double> div;
+    surface_divergence(s.p, s.geometry, div);
+    double err = 0, norm = 0;
+    for (std::size_t i = 0; i < s.p.owned; ++i) {
+      const double exact = -2 * s.p.z[i] / (a * a);
+      err += std::pow(div[i] - exact, 2);
+      norm += exact * exact;
+    }
+    e[k++] = std::sqrt(err / norm);
+  }
+  EXPECT_GT(order(e[0], e[1]), 2.7) << e[0] << " " << e[1];
+}
+
+TEST(LeastSquaresDivergence, SolidBodyRotationIsDivergenceFree) {
+  // u = Omega x X has zero divergence; the fit's error is O(H^3) of |u|/a.
+  auto u = [](const Vec3& n) -> Vec3 { return Vec3(0.3, -0.2, 1.0).cross(n) * 40.0; };
+  const OperatorSetup s = make_setup(10242, 0.3, u);
+  std::vector<double> div;
+  surface_divergence(s.p, s.geometry, div);
+  double worst = 0;
+  for (double d : div) worst = std::max(worst, std::abs(d));
+  // |u| / a = 6.3e-6 1/s; measured max 1.2e-10 1/s (a rigid rotation is
+  // linear in X, which the cubic fit nearly reproduces: the projection adds
+  // terms of degree 4 and up). The bound, 1e-3 of |u| / a, is 50 times that.
+  std::printf("max |div| %.3e 1/s\n", worst);
+  EXPECT_LT(worst, 1e-3 * 40.0 / a);
+}
+
+TEST(MlsReconstruction, ThirdOrderAtArbitraryPoints) {
+  double e[2];
+  int k = 0;
+  for (std::size_t n : {2562, 10242}) {
+    const OperatorSetup s = make_setup(n, 0.3, zero_velocity);
+    std::vector<Vec3> unit(s.p.owned);
+    for (std::size_t j = 0; j < s.p.owned; ++j) unit[j] = s.p.position(j) / a;
+    const MlsReconstruction mls(unit, *s.kernel, a, s.H, 2);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> normal;
+    std::vector<std::uint32_t> index;
+    std::vector<double> weight;
+    double err = 0, norm = 0;
+    for (int t = 0; t < 2000; ++t) {
+      const Vec3 q = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      ASSERT_TRUE(mls.weights(q, index, weight));
+      double value = 0, total = 0;
+      for (std::size_t m = 0; m < index.size(); ++m) {
+        value += weight[m] * s.p.h[index[m]];
+        total += weight[m];
+      }
+      EXPECT_NEAR(total, 1.0, 1e-10); // the constant is in the basis
+      err += std::pow(value - field(q), 2);
+      norm += std::pow(field(q), 2);
+    }
+    EXPECT_EQ(mls.fallbacks(), 0u);
+    e[k++] = std::sqrt(err / norm);
+  }
+  // Quadratic MLS: O(H^3).
+  EXPECT_GT(order(e[0], e[1]), 2.7) << e[0] << " " << e[1];
+}
+
+TEST(Remapping, ConservesMassAndIsAccurate) {
+  auto u = [](const Vec3& n) -> Vec3 { return Vec3(0, 0, 1).cross(n) * 30.0; };
+  const OperatorSetup s = make_setup(2562, 0.3, u);
+  Particles flow = s.p;
+  for (std::size_t j = 0; j < flow.owned; ++j) {
+    flow.h[j] = 5000 + 1000 * field(flow.position(j) / a);
+    flow.m[j] = 1e9 * (1.0 + 0.01 * std::sin(static_cast<double>(j)));
+  }
+  const ReferenceSet ref = make_reference_set(2562, PointSetKind::automatic, *s.kernel, a, 0.3);
+  RemapOutcome outcome;
+  const Particles fresh = remap_to_reference_set(flow, ref, *s.kernel, a, s.H, 0.3, false, {}, {}, outcome);
+  double before = 0, after = 0;
+  for (std::size_t j = 0; j < flow.owned; ++j) before += flow.m[j];
+  for (std::size_t k = 0; k < fresh.owned; ++k) after += fresh.m[k];
+  // Scaled to the old total: round-off of two sums of 2562 terms.
+  EXPECT_NEAR(after / before, 1.0, 1e-14);
+  double worst_h = 0, worst_u = 0;
+  for (std::size_t k = 0; k < fresh.owned; ++k) {
+    const Vec3 n = fresh.position(k) / a;
+    worst_h = std::max(worst_h, std::abs(fresh.h[k] / outcome.mass_scale - (5000 + 1000 * field(n))));
+    worst_u = std::max(worst_u, (fresh.velocity(k) - u(n)).norm());
+    EXPECT_NEAR(fresh.velocity(k).dot(n), 0.0, 1e-12); // tangent
+  }
+  // O(H^3) at N = 2562 (H/a = 0.105) on 30 % jittered particles: measured
+  // max errors 0.79 m of the 1000 m amplitude and 2.7e-4 m/s of 30 m/s (the
+  // rigid rotation is nearly linear); bounds 2.5 and 4 times those.
+  std::printf("remap: mass ratio - 1 = %.2e, max h error %.3e m, max u error %.3e m/s\n", after / before - 1,
+              worst_h, worst_u);
+  EXPECT_LT(worst_h, 2.0) << worst_h;
+  EXPECT_LT(worst_u, 1e-3) << worst_u;
+}
