@@ -3,6 +3,7 @@
 #include "solver/reproducible_sum.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace sphsw {
@@ -40,6 +41,31 @@ DiagnosticRecord measure_invariants(const Particles& p, const std::vector<double
   d.h_min = bounds[0];
   d.h_max = -bounds[1];
   return d;
+}
+
+void measure_disorder(DiagnosticRecord& d, const std::vector<double>& deviation, const std::vector<double>& moment,
+                      const std::vector<double>& nearest, std::size_t global_particles, double mean_spacing,
+                      MPI_Comm comm) {
+  std::vector<std::vector<double>> squares(2, std::vector<double>(deviation.size()));
+  double extremes[3] = {0, 0, std::numeric_limits<double>::infinity()}; // max, max, -min
+  for (std::size_t i = 0; i < deviation.size(); ++i) {
+    squares[0][i] = deviation[i] * deviation[i];
+    squares[1][i] = moment[i] * moment[i];
+    extremes[0] = std::max(extremes[0], std::abs(deviation[i]));
+    extremes[1] = std::max(extremes[1], moment[i]);
+    extremes[2] = std::min(extremes[2], nearest[i]);
+  }
+  const std::vector<double> sums = reproducible_sums(squares, comm);
+  double maxima[2] = {extremes[0], extremes[1]};
+  MPI_Allreduce(MPI_IN_PLACE, maxima, 2, MPI_DOUBLE, MPI_MAX, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &extremes[2], 1, MPI_DOUBLE, MPI_MIN, comm);
+  const double n = static_cast<double>(global_particles);
+  d.has_disorder = true;
+  d.kernel_sum_rms = std::sqrt(sums[0] / n);
+  d.first_moment_rms = std::sqrt(sums[1] / n);
+  d.kernel_sum_max = maxima[0];
+  d.first_moment_max = maxima[1];
+  d.spacing_min_over_mean = extremes[2] / mean_spacing;
 }
 
 } // namespace sphsw

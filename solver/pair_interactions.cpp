@@ -4,6 +4,7 @@
 #include "solver/local_polynomial_fit.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -110,6 +111,30 @@ void surface_divergence(const Particles& p, const PairGeometry& g, std::vector<d
       sum += g.gx[k] * (p.u[j] - p.u[i]) + g.gy[k] * (p.v[j] - p.v[i]) + g.gz[k] * (p.w[j] - p.w[i]);
     }
     divergence[i] = sum;
+  }
+}
+
+void particle_disorder(const Particles& p, const PairGeometry& g, double w0, double H, double radius,
+                       std::vector<double>& deviation, std::vector<double>& moment, std::vector<double>& nearest) {
+  deviation.assign(p.owned, 0.0);
+  moment.assign(p.owned, 0.0);
+  nearest.assign(p.owned, 0.0);
+  const double inv_a = 1.0 / radius;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
+    double sum = p.m[i] / p.h[i] * w0, mx = 0, my = 0, mz = 0, closest = -1;
+    for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
+      const std::size_t j = g.index[k];
+      const double Vj = p.m[j] / p.h[j], c = g.cos_angle[k], q = g.dw_over_sin[k];
+      sum += Vj * g.w[k];
+      mx += Vj * q * (c * xi - p.x[j] * inv_a);
+      my += Vj * q * (c * yi - p.y[j] * inv_a);
+      mz += Vj * q * (c * zi - p.z[j] * inv_a);
+      closest = std::max(closest, c);
+    }
+    deviation[i] = sum - 1.0;
+    moment[i] = H * std::sqrt(mx * mx + my * my + mz * mz);
+    nearest[i] = closest > -1 ? radius * std::acos(std::min(closest, 1.0)) : 0.0;
   }
 }
 

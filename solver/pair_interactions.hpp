@@ -56,6 +56,15 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
 // curvature term u . n vanishes).
 void surface_divergence(const Particles& p, const PairGeometry& geometry, std::vector<double>& divergence);
 
+// Measures of the particle arrangement at each owned particle, from the
+// pairs of 'geometry' and volumes V_j = m_j / h_j: the kernel-sum deviation
+// sum_j V_j W_ij - 1 (self included) and H |sum_j V_j grad_i W_ij|, both
+// zero on a set where the SPH sums are consistent, and the distance to the
+// nearest neighbour [m]. The W6 study (docs/solver.md) tracks them.
+void particle_disorder(const Particles& p, const PairGeometry& geometry, double self_weight,
+                       double smoothing_length, double radius, std::vector<double>& kernel_sum_deviation,
+                       std::vector<double>& first_moment, std::vector<double>& nearest);
+
 // Kernel matrix A_ij = W(r_ij) over owned particles (self included), for the
 // mass fit A m = h.
 Eigen::SparseMatrix<double> kernel_matrix(const Particles& p, const NeighbourList& list,

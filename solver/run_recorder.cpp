@@ -106,9 +106,19 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
         {"h_max", "m", "maximum particle depth", [](const DiagnosticRecord& d) { return d.h_max; }},
         {"cfl_max", "1", "Courant number of the last step", [](const DiagnosticRecord& d) { return d.cfl_max; }},
         {"wall_seconds", "s", "wall-clock seconds since start", [](const DiagnosticRecord& d) { return d.wall_seconds; }},
+        // The particle arrangement (runs with SPH forces only).
+        {"kernel_sum_rms", "1", "rms over particles of sum_j V_j W_ij - 1", [](const DiagnosticRecord& d) { return d.kernel_sum_rms; }},
+        {"kernel_sum_max", "1", "max over particles of |sum_j V_j W_ij - 1|", [](const DiagnosticRecord& d) { return d.kernel_sum_max; }},
+        {"first_moment_rms", "1", "rms over particles of H |sum_j V_j grad_i W_ij|", [](const DiagnosticRecord& d) { return d.first_moment_rms; }},
+        {"first_moment_max", "1", "max over particles of H |sum_j V_j grad_i W_ij|", [](const DiagnosticRecord& d) { return d.first_moment_max; }},
+        {"spacing_min_over_mean", "1", "nearest-neighbour distance, minimum over particles, over the mean spacing", [](const DiagnosticRecord& d) { return d.spacing_min_over_mean; }},
     };
+    const bool disorder = !diagnostics_.empty() && std::all_of(diagnostics_.begin(), diagnostics_.end(),
+                                                                [](const DiagnosticRecord& d) { return d.has_disorder; });
+    const std::size_t written = std::size(diags) - (disorder ? 0 : 5);
     std::vector<int> dids;
-    for (const auto& d : diags) dids.push_back(format::define_variable(gd, d.name, NC_DOUBLE, {ds}, d.units, d.long_name));
+    for (std::size_t k = 0; k < written; ++k)
+      dids.push_back(format::define_variable(gd, diags[k].name, NC_DOUBLE, {ds}, diags[k].units, diags[k].long_name));
 
     if (!times_.empty()) nc_check(nc_put_var_double(gp, vt, times_.data()), "writing particle times");
     for (std::size_t t = 0; t < snapshots_.size(); ++t) {
@@ -119,7 +129,7 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
       for (std::size_t c = 0; c < std::size(cols); ++c)
         nc_check(nc_put_vara_double(gp, ids[c], start, count, (s.*(cols[c].field)).data()), "writing particles");
     }
-    for (std::size_t k = 0; k < std::size(diags); ++k) {
+    for (std::size_t k = 0; k < written; ++k) {
       std::vector<double> series;
       for (const auto& rec : diagnostics_) series.push_back(diags[k].get(rec));
       if (!series.empty()) nc_check(nc_put_var_double(gd, dids[k], series.data()), "writing diagnostics");

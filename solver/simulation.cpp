@@ -433,12 +433,24 @@ void Simulation::step(double dt, bool want_vorticity) {
   ++steps_;
   // On the run's global step count, so a restarted run remaps where the
   // unsplit one does.
-  if (settings_.scheme.remap_every > 0 && steps_ % settings_.scheme.remap_every == 0) remap(want_vorticity);
+  if (settings_.scheme.remap_every > 0 && steps_ % settings_.scheme.remap_every == 0) {
+    // The arrangement the particles reached, not the reference set's: a
+    // diagnostic step records it as it was before the remap.
+    if (want_vorticity) measure_disorder_now(disorder_before_remap_);
+    disorder_step_ = want_vorticity ? steps_ : -1;
+    remap(want_vorticity);
+  }
   double fastest = 0;
   for (std::size_t i = 0; i < p_.owned; ++i)
     fastest = std::max(fastest, std::sqrt(gravity_ * std::max(p_.h[i], 0.0)) + p_.velocity(i).norm());
   MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
   last_cfl_ = dt * fastest / H_;
+}
+
+void Simulation::measure_disorder_now(DiagnosticRecord& d) const {
+  std::vector<double> deviation, moment, nearest;
+  particle_disorder(p_, geometry_, kernel_->value(0.0), H_, radius_, deviation, moment, nearest);
+  measure_disorder(d, deviation, moment, nearest, global_particles_, spacing_, settings_.communicator);
 }
 
 DiagnosticRecord Simulation::diagnostics() const {
@@ -452,6 +464,17 @@ DiagnosticRecord Simulation::diagnostics() const {
   std::vector<double> zeta = forces_.zeta;
   if (zeta.size() < p_.owned) zeta.assign(p_.owned, 0.0);
   DiagnosticRecord d = measure_invariants(p_, zeta, hs, f, gravity_, settings_.communicator);
+  if (terms_.momentum) {
+    DiagnosticRecord disorder;
+    if (disorder_step_ == steps_) disorder = disorder_before_remap_;
+    else measure_disorder_now(disorder);
+    d.has_disorder = true;
+    d.kernel_sum_rms = disorder.kernel_sum_rms;
+    d.kernel_sum_max = disorder.kernel_sum_max;
+    d.first_moment_rms = disorder.first_moment_rms;
+    d.first_moment_max = disorder.first_moment_max;
+    d.spacing_min_over_mean = disorder.spacing_min_over_mean;
+  }
   d.time = time_;
   d.cfl_max = last_cfl_;
   return d;

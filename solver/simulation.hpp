@@ -143,6 +143,8 @@ private:
   // the current velocities at the current pairs (owned particles).
   void carry_depth(double dt);
   void remap(bool want_vorticity);
+  // The disorder measures of the current pairs into d (collective).
+  void measure_disorder_now(DiagnosticRecord& d) const;
   // Sorts the (replicated) particles by neighbour-grid cell, so that
   // neighbours are near in memory; unit_points: their positions / a.
   void order_by_cell(const std::vector<Vec3>& unit_points);
@@ -171,6 +173,9 @@ private:
   std::vector<double> summed_depth_, divergence_; // continuity depth: scratch
   ReferenceSet reference_;           // when remapping or carrying the depth
   long remaps_ = 0;
+  // Disorder measured just before the remap of step disorder_step_ (-1: none).
+  DiagnosticRecord disorder_before_remap_;
+  long disorder_step_ = -1;
   double remap_mass_correction_ = 0;
   std::size_t gradient_fallbacks_ = 0;
   double time_ = 0;
