@@ -77,12 +77,21 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
     int dt, dn;
     nc_check(nc_def_dim(gp, "time", times_.size(), &dt), "particles time");
     nc_check(nc_def_dim(gp, "particle", n, &dn), "particle dimension");
+    const std::string axes = "Earth-centred Cartesian components: x towards (0E, 0N), y towards (90E, 0N), "
+                             "z towards the North Pole, in the rotating frame; u, v, w are the x, y, z components "
+                             "of the velocity, not the eastward and northward winds of the root group";
+    nc_check(nc_put_att_text(gp, NC_GLOBAL, "comment", axes.size(), axes.c_str()), "particles comment");
     const int vt = format::define_variable(gp, "time", NC_DOUBLE, {dt}, "s", "time since start");
     const int vid = format::define_variable(gp, "id", NC_INT64, {dt, dn}, "", "global particle id");
     struct Col { const char* name; const char* units; const char* long_name; std::vector<double> ParticleSnapshot::*field; };
-    const Col cols[] = {{"x", "m", "Cartesian position x", &ParticleSnapshot::x}, {"y", "m", "Cartesian position y", &ParticleSnapshot::y},
-                        {"z", "m", "Cartesian position z", &ParticleSnapshot::z}, {"u", "m s-1", "Cartesian velocity x", &ParticleSnapshot::u},
-                        {"v", "m s-1", "Cartesian velocity y", &ParticleSnapshot::v}, {"w", "m s-1", "Cartesian velocity z", &ParticleSnapshot::w},
+    // Cartesian components (the solver's own variables), not the eastward
+    // and northward winds u, v of the root group.
+    const Col cols[] = {{"x", "m", "Cartesian position, x component", &ParticleSnapshot::x},
+                        {"y", "m", "Cartesian position, y component", &ParticleSnapshot::y},
+                        {"z", "m", "Cartesian position, z component", &ParticleSnapshot::z},
+                        {"u", "m s-1", "Cartesian velocity, x component (not eastward)", &ParticleSnapshot::u},
+                        {"v", "m s-1", "Cartesian velocity, y component (not northward)", &ParticleSnapshot::v},
+                        {"w", "m s-1", "Cartesian velocity, z component", &ParticleSnapshot::w},
                         {"h", "m", "summation depth", &ParticleSnapshot::h}, {"m", "m3", "fluid volume of the column (particle mass / density)", &ParticleSnapshot::m}};
     std::vector<int> ids;
     for (const auto& c : cols) ids.push_back(format::define_variable(gp, c.name, NC_DOUBLE, {dt, dn}, c.units, c.long_name));

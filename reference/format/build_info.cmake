@@ -25,6 +25,8 @@ inline constexpr bool git_dirty = ${dirty};
 inline constexpr const char* compiler = \"${COMPILER}\";
 inline constexpr const char* build_type = \"${BUILD_TYPE}\";
 inline constexpr const char* flags = \"${FLAGS}\";
+// The source tree compiled: paths under it are recorded relative to it.
+inline constexpr const char* source_dir = \"${SOURCE_DIR}\";
 }
 ")
 if(EXISTS ${OUTPUT})

@@ -45,15 +45,22 @@ void write_contents(int ncid, const FieldFile& f) {
   nc_check(nc_def_dim(ncid, "lon", g.nlon(), &dim_lon), "lon dimension");
   nc_check(nc_def_dim(ncid, "bnds", 2, &dim_bnds), "bnds dimension");
 
-  const int v_time = define_variable(ncid, "time", NC_DOUBLE, {dim_time}, "seconds since 0000-01-01 00:00:00", "time since start");
+  // The test cases have no date: the case's t = 0 is put at a nominal
+  // reference date, so that xarray, cdo and ncview decode time with no
+  // option (docs/file_contract.md); the values stay seconds since start.
+  const int v_time = define_variable(ncid, "time", NC_DOUBLE, {dim_time}, time_units, "time since start");
   put_text(ncid, v_time, "standard_name", "time");
-  put_text(ncid, v_time, "calendar", "none");
+  put_text(ncid, v_time, "calendar", time_calendar);
+  put_text(ncid, v_time, "axis", "T");
+  put_text(ncid, v_time, "comment", "the case's t = 0 is placed at the nominal date 2000-01-01 00:00:00");
   const int v_days = define_variable(ncid, "days", NC_DOUBLE, {dim_time}, "days", "time since start in days of 86400 s");
   const int v_lat = define_variable(ncid, "lat", NC_DOUBLE, {dim_lat}, "degrees_north", "latitude");
   put_text(ncid, v_lat, "standard_name", "latitude");
+  put_text(ncid, v_lat, "axis", "Y");
   put_text(ncid, v_lat, "bounds", "lat_bnds");
   const int v_lon = define_variable(ncid, "lon", NC_DOUBLE, {dim_lon}, "degrees_east", "longitude");
   put_text(ncid, v_lon, "standard_name", "longitude");
+  put_text(ncid, v_lon, "axis", "X");
   put_text(ncid, v_lon, "bounds", "lon_bnds");
   const int v_latb = define_variable(ncid, "lat_bnds", NC_DOUBLE, {dim_lat, dim_bnds}, "degrees_north", "");
   const int v_lonb = define_variable(ncid, "lon_bnds", NC_DOUBLE, {dim_lon, dim_bnds}, "degrees_east", "");
@@ -67,6 +74,10 @@ void write_contents(int ncid, const FieldFile& f) {
     const int id = define_variable(ncid, var.name, NC_DOUBLE, dims, var.units, var.long_name);
     if (!var.standard_name.empty()) put_text(ncid, id, "standard_name", var.standard_name);
     put_text(ncid, id, "cell_measures", "area: cell_area");
+    // Every writer evaluates its fields at the cell centres at the output
+    // instants (SPH interpolation, spectral synthesis, the exact solution):
+    // point values, not cell means.
+    put_text(ncid, id, "cell_methods", var.time_dependent ? "time: point area: point" : "area: point");
     v_fields.push_back(id);
   }
 
@@ -74,6 +85,8 @@ void write_contents(int ncid, const FieldFile& f) {
   for (const auto& [k, v] : f.attributes.text) put_text(ncid, NC_GLOBAL, k, v);
   for (const auto& [k, v] : f.attributes.numbers)
     nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, 1, &v), "attribute " + k);
+  for (const auto& [k, v] : f.attributes.number_lists)
+    nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, v.size(), v.data()), "attribute " + k);
 
   if (f.add_groups) f.add_groups(ncid); // groups define their own variables
 

@@ -14,6 +14,11 @@
 
 namespace sphsw::format {
 
+// Time of every field file: seconds since the case's start, put at a
+// nominal date so that CF readers decode it (docs/file_contract.md).
+inline constexpr const char* time_units = "seconds since 2000-01-01 00:00:00";
+inline constexpr const char* time_calendar = "standard";
+
 struct GridVariable {
   std::string name;            // h, hs, u, v, zeta
   std::string units;
@@ -27,6 +32,7 @@ struct GridVariable {
 struct Attributes {
   std::map<std::string, std::string> text;
   std::map<std::string, double> numbers;
+  std::map<std::string, std::vector<double>> number_lists; // e.g. one value per rank
 };
 
 struct FieldFile {

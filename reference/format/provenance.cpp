@@ -6,6 +6,7 @@
 #include <netcdf.h>
 
 #include <ctime>
+#include <filesystem>
 #include <unistd.h>
 
 namespace sphsw::format {
@@ -23,11 +24,32 @@ std::string build_description() {
   return std::string(build_info::compiler) + "; " + build_info::build_type + "; " + build_info::flags;
 }
 
+std::string portable_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  if (!p.is_absolute()) return path;
+  const fs::path normal = p.lexically_normal();
+  const fs::path root = fs::path(build_info::source_dir).lexically_normal();
+  const fs::path inside = normal.lexically_relative(root);
+  if (!root.empty() && !inside.empty() && *inside.begin() != "..") return inside.generic_string();
+  return normal.filename().string();
+}
+
+std::string portable_argument(const std::string& arg) {
+  // --out=/abs/run.nc as well as /abs/run.nc
+  if (arg.rfind("--", 0) == 0) {
+    if (const auto eq = arg.find('='); eq != std::string::npos)
+      return arg.substr(0, eq + 1) + portable_path(arg.substr(eq + 1));
+    return arg;
+  }
+  return portable_path(arg);
+}
+
 Provenance::Provenance(int argc, const char* const* argv, int ranks)
     : start_(std::chrono::steady_clock::now()), start_utc_(utc_now()), ranks_(ranks) {
   for (int i = 0; i < argc; ++i) {
     if (i) command_line_ += ' ';
-    command_line_ += argv[i];
+    command_line_ += portable_argument(argv[i]);
   }
 }
 
@@ -58,6 +80,8 @@ void Provenance::add_to(Attributes& a) const {
   a.numbers["wall_seconds"] = wall_seconds();
   a.numbers["core_seconds"] = wall_seconds() * ranks_;
   a.text["command_line"] = command_line_;
+  // CF's audit trail, which nco and cdo append their own commands to.
+  a.text["history"] = a.text["end_utc"] + " " + command_line_;
 }
 
 } // namespace sphsw::format

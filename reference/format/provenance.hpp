@@ -1,6 +1,11 @@
 // Provenance attributes that every field file carries (docs/file_contract.md):
 // commit and dirty flag, compiler and flags, library versions, ranks, host,
-// UTC start and end, wall seconds and command line.
+// UTC start and end, wall seconds, command line and CF history.
+//
+// No absolute path of the machine is written into a file: a path under the
+// source tree the program was compiled from is recorded relative to it
+// (reference/data/W5_T213.nc, build/solver/sphsw), any other absolute path
+// by its file name alone.
 #pragma once
 
 #include "reference/format/field_file.hpp"
@@ -31,6 +36,9 @@ private:
 };
 
 std::string utc_now();
+std::string portable_path(const std::string& path);
+// A command-line word: a path (also the value of --option=path) made portable.
+std::string portable_argument(const std::string& arg);
 std::string git_commit();      // filled in at build time
 bool git_dirty();
 std::string build_description(); // compiler, build type and flags

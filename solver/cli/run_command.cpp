@@ -202,13 +202,9 @@ void add_parallel_figures(const Simulation& sim, const RunSummary& summary, form
                           "rebuild_bytes_per_step", "rebuild_messages_per_step", "exchange_seconds",
                           "particles_migrated"};
   for (int k = 0; k < K; ++k) {
-    std::string list;
-    for (int r = 0; r < ranks; ++r) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%s%.6g", r ? " " : "", all[K * r + k]);
-      list += buf;
-    }
-    a.text[std::string("rank_") + names[k]] = list; // one value per rank
+    std::vector<double> per_rank(static_cast<std::size_t>(ranks));
+    for (int r = 0; r < ranks; ++r) per_rank[r] = all[K * r + k];
+    a.number_lists[std::string("rank_") + names[k]] = per_rank; // one value per rank
   }
   a.numbers["neighbour_list_rebuilds"] = static_cast<double>(sim.rebuilds());
   if (talk && ranks > 1)
@@ -280,7 +276,7 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   a.numbers["smoothing_length"] = out.init.smoothing_length;
   a.numbers["mean_neighbours"] = out.init.mean_neighbours;
   if (run.restart) {
-    a.text["restart_from"] = restart;
+    a.text["restart_from"] = format::portable_path(restart);
     a.numbers["restart_day"] = run.start_day;
   }
   if (!run.catalog_note.empty()) a.text["catalog_solver_settings"] = run.catalog_note;
