@@ -2,6 +2,10 @@
 # Regenerates the stored spectral references in reference/data/ (issue 5;
 # docs/spectral_reference.md). Not a CI step: about an hour on one core.
 # Usage: reference/spectral/regenerate_references.sh BUILD_DIR [OUT_DIR]
+# Run it from the repository root with relative paths, so that the files'
+# command_line and history name paths relative to it. The stored T213 and
+# T256 files of before issue 14 had their metadata upgraded instead
+# (reference/format/upgrade_metadata.py, values unchanged).
 set -eu
 bin="$1/reference/spectral/sphsw-spectral"
 out="${2:-$(dirname "$0")/../data}"
