@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   g++ cmake make pkg-config git
   libeigen3-dev libopenmpi-dev openmpi-bin libnetcdf-dev netcdf-bin
-  libgtest-dev libcli11-dev libtomlplusplus-dev libfftw3-dev libsharp-dev
+  libgtest-dev libcli11-dev libtomlplusplus-dev libsharp-dev
   python3-numpy python3-netcdf4 python3-matplotlib python3-pytest python3-jinja2
   python3-xarray cdo
 )
