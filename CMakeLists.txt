@@ -33,7 +33,7 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 add_custom_target(build_info ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SPHSW_GENERATED}/build_info.hpp
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-          -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DVERSION=${PROJECT_VERSION}
           "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}"
           -P ${CMAKE_SOURCE_DIR}/reference/format/build_info.cmake
   BYPRODUCTS ${SPHSW_GENERATED}/build_info.hpp

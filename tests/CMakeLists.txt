@@ -18,6 +18,10 @@ endif()
 
 add_test(NAME cli_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_errors.sh $<TARGET_FILE:sphsw>)
 set_tests_properties(cli_contract PROPERTIES LABELS slow)
+# Exit 2 for every parse error, --help, --version, progress outside a terminal (issue 14).
+add_test(NAME cli_conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_conventions.sh $<TARGET_FILE:sphsw>
+         $<TARGET_FILE:sphsw-spectral>)
+set_tests_properties(cli_conventions PROPERTIES LABELS unit)
 
 # Benchmarks print figures and are not tests.
 add_executable(pair_loop_benchmark benchmarks/pair_loop_benchmark.cpp)

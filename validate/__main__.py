@@ -15,16 +15,27 @@ import sys
 from . import campaign, convergence, reference, score
 from .constants import TIME_TOL_DAYS
 from .errors import ValidationError
+from .version import version_text
 
 EXIT_PASS, EXIT_FAIL, EXIT_INPUT = 0, 1, 2
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="python3 -m validate",
+class OneLineParser(argparse.ArgumentParser):
+    """Usage errors as one line on stderr and exit status 2 (argparse's own
+    print the whole usage first); subcommands' parsers are of this class too."""
+
+    def error(self, message):
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _parser(prog: str = "python3 -m validate") -> argparse.ArgumentParser:
+    p = OneLineParser(
+        prog=prog,
         description="Score sphsw field files against references "
                     "(Williamson et al. 1992, sec. 4). Talks to the solver only through files.",
         epilog="Exit status: 0 PASS, 1 FAIL (JSON still printed), 2 bad input.")
+    p.add_argument("--version", action="version", version=version_text(prog),
+                   help="version, git commit and where the code comes from")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
@@ -124,8 +135,8 @@ def _bitwise(a) -> int:
     return bitwise.main(a)
 
 
-def main(argv=None) -> int:
-    a = _parser().parse_args(argv)
+def main(argv=None, prog: str = "python3 -m validate") -> int:
+    a = _parser(prog).parse_args(argv)
     try:
         return {"score": _score, "convergence": _convergence, "find-reference": _find,
                 "campaign": campaign.main, "report": _report, "compare": _compare,

@@ -27,7 +27,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import catalog, execute, plan, tables, verdict
+from . import catalog, execute, plan, progress, tables, verdict
 from .errors import ValidationError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -108,12 +108,15 @@ def main(a) -> int:
                 pass  # reported when scoring
         return rec
 
+    counter = progress.Progress([r.cost_estimate() for r in runs])
+
     def scored(r: plan.Run, rec: dict) -> dict:
         row = verdict.score_run(r, rec, runner, ref_dir)
         tag = "reused" if row["reused"] else f"{row['wall_seconds_measured'] or 0:.1f} s"
         l2 = row.get("l2_h")
-        log(f"  {row['status']:<5} {r.label:<34} l2(h) {'-' if l2 is None else f'{l2:.3e}'}"
-            f"  ({tag})")
+        k = counter.finished(r.cost_estimate(), bool(row["reused"]))
+        log(f"  {k} {row['status']:<5} {r.label:<34} l2(h) {'-' if l2 is None else f'{l2:.3e}'}"
+            f"  ({tag})  {counter.eta()}")
         return row
 
     order = sorted(range(len(runs)), key=lambda i: -runs[i].cost_estimate())

@@ -25,6 +25,7 @@ inline constexpr bool git_dirty = ${dirty};
 inline constexpr const char* compiler = \"${COMPILER}\";
 inline constexpr const char* build_type = \"${BUILD_TYPE}\";
 inline constexpr const char* flags = \"${FLAGS}\";
+inline constexpr const char* version = \"${VERSION}\";
 // The source tree compiled: paths under it are recorded relative to it.
 inline constexpr const char* source_dir = \"${SOURCE_DIR}\";
 }

@@ -45,6 +45,12 @@ std::string portable_argument(const std::string& arg) {
   return portable_path(arg);
 }
 
+std::string version_text(const std::string& program) {
+  const std::string commit = git_commit() == "unknown" ? "unknown" : git_commit().substr(0, 12);
+  return program + " " + build_info::version + " (commit " + commit + (git_dirty() ? "-dirty" : "") + ", " +
+         build_info::build_type + " build)";
+}
+
 Provenance::Provenance(int argc, const char* const* argv, int ranks)
     : start_(std::chrono::steady_clock::now()), start_utc_(utc_now()), ranks_(ranks) {
   for (int i = 0; i < argc; ++i) {

@@ -42,5 +42,7 @@ std::string portable_argument(const std::string& arg);
 std::string git_commit();      // filled in at build time
 bool git_dirty();
 std::string build_description(); // compiler, build type and flags
+// What --version prints: "sphsw 0.1 (commit 653d6e1c1517-dirty, Release build)".
+std::string version_text(const std::string& program);
 
 } // namespace sphsw::format

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -105,8 +106,30 @@ int run(const RunOptions& o, int argc, char** argv) {
     std::fprintf(stderr, "%s T%d grid %zux%zu %s dt %g s, %s %g\n", c->label().c_str(), o.truncation,
                  model.grid().nlon, model.grid().nrings(), o.scheme.c_str(), dt, config.dissipation.operator_name().c_str(),
                  config.dissipation.coefficient);
+  // A progress line as each tenth of the run is reached (the model steps
+  // are the same however advance_to is split), so that a run outside a
+  // terminal is never silent for long.
+  const long total_steps = std::lround(output_days.back() * earth::day / dt);
+  int next_tenth = 1;
+  auto advance = [&](double t) {
+    const long target = std::lround(t / dt);
+    while (model.steps_taken() < target) {
+      const long tenth = static_cast<long>(std::ceil(next_tenth * static_cast<double>(total_steps) / 10.0));
+      const long stop = std::min(target, std::max(tenth, model.steps_taken() + 1));
+      model.advance_to(static_cast<double>(stop) * dt);
+      if (stop >= tenth) {
+        while (next_tenth <= 10 && std::ceil(next_tenth * static_cast<double>(total_steps) / 10.0) <= stop) ++next_tenth;
+        if (!o.quiet) {
+          const double wall = provenance.wall_seconds();
+          const double eta = stop > 0 ? wall * static_cast<double>(total_steps - stop) / static_cast<double>(stop) : 0;
+          std::fprintf(stderr, "  day %g of %g: %ld steps, %.1f steps/s, ETA %.0f s\n", model.time() / earth::day,
+                       output_days.back(), stop, wall > 0 ? static_cast<double>(stop) / wall : 0.0, eta);
+        }
+      }
+    }
+  };
   for (double d : output_days) {
-    model.advance_to(d * earth::day);
+    advance(d * earth::day);
     const SynthesisedFields f = model.synthesise(grid);
     file.time_seconds.push_back(d * earth::day);
     append(h.values, f.depth);
@@ -170,6 +193,7 @@ int run(const RunOptions& o, int argc, char** argv) {
 int main(int argc, char** argv) {
   CLI::App app{"sphsw-spectral: global spectral transform shallow water reference model"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", sphsw::format::version_text("sphsw-spectral"), "version, git commit and build type");
   RunOptions o;
   auto* r = app.add_subcommand("run", "integrate a case and write a field file on the 1-degree grid");
   r->add_option("--case", o.case_id, "case id: a catalog case with a [spectral] table (sphsw cases)")->required();
@@ -193,8 +217,16 @@ int main(int argc, char** argv) {
   r->add_flag("--quiet,-q", o.quiet, "no progress lines");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line and exit 2 for bad usage, as sphsw (not CLI11's own codes).
+    std::cerr << "sphsw-spectral: error: " << e.what() << " (see --help)\n";
+    return 2;
   }
   try {
     return run(o, argc, argv);

@@ -1,6 +1,8 @@
 // sphsw: Lagrangian SPH shallow water solver on the rotating sphere.
 #include "solver/cli/commands.hpp"
 
+#include "reference/format/provenance.hpp"
+
 #include <mpi.h>
 
 #include <cstdio>
@@ -22,7 +24,7 @@ int main(int argc, char** argv) {
     CLI::App app{"sphsw: purely Lagrangian SPH for the shallow water equations on a rotating sphere\n"
                  "(Capecelatro 2018), with the standard test cases of Williamson et al. (1992)."};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "sphsw 0.1");
+    app.set_version_flag("--version", sphsw::format::version_text("sphsw"), "version, git commit and build type");
     std::map<std::string, sphsw::cli::Command> commands;
     sphsw::cli::Command run;
     try {
@@ -43,9 +45,10 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
       status = rank == 0 ? app.exit(e) : 0;
     } catch (const CLI::ParseError& e) {
-      // One line, as for every other error; --help has the details.
+      // One line, as for every other error; --help has the details. Exit 2
+      // for bad usage (README), not CLI11's own codes (104, 106, 109, ...).
       report(std::string("sphsw: error: ") + e.what() + " (see --help)");
-      status = e.get_exit_code() ? e.get_exit_code() : 2;
+      status = 2;
     } catch (const std::exception& e) {
       if (sphsw::cli::in_collective_phase()) {
         // Maybe this rank alone failed, and the others wait in a collective:

@@ -246,6 +246,9 @@ RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, boo
   const bool terminal = ::isatty(STDERR_FILENO) && talk;
   const double end = schedule.output_times.back();
   const double t_start = sim.time();
+  // Outside a terminal (a log file, a campaign): a line at every output day
+  // and at least every tenth of the run, so a long run is never silent.
+  double next_tenth = 0.1, last_line_t = -1;
   auto progress = [&](double t, long steps, double wall, bool output) {
     if (!talk) return;
     const double rate = wall > 0 ? steps / wall : 0;
@@ -254,7 +257,11 @@ RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, boo
       std::fprintf(stderr, "\r  day %7.3f / %g   %7.1f steps/s   ETA %-8s", t / earth::day, end / earth::day, rate,
                    format_duration(eta_s).c_str());
       if (output && t >= end) std::fprintf(stderr, "\n");
-    } else if (output) {
+    } else {
+      const double fraction = end > t_start ? (t - t_start) / (end - t_start) : 1.0;
+      if ((!output && fraction < next_tenth - 1e-12) || t == last_line_t) return;
+      while (next_tenth <= fraction + 1e-12) next_tenth += 0.1;
+      last_line_t = t;
       std::fprintf(stderr, "  day %g of %g: %ld steps, %.1f steps/s, ETA %s\n", t / earth::day, end / earth::day,
                    steps, rate, format_duration(eta_s).c_str());
     }

@@ -235,3 +235,12 @@ def test_overall_is_fail_exactly_when_a_case_fails_or_errs():
     for bad in ("FAIL", "ERROR"):
         o = verdict.overall(cases + [{"case": "D", "status": bad}], runs)
         assert o["status"] == "FAIL" and o["failing_cases"] == ["D"]
+
+
+def test_progress_lines_count_runs_and_give_an_eta(smoke):
+    """Issue 14: a line per finished run, `[k/n] STATUS ... ETA ...`."""
+    _, p, _ = smoke
+    lines = [x for x in p.stdout.splitlines() if re.match(r"\s+\[\d+/\d+\] ", x)]
+    assert [re.match(r"\s+\[(\d+)/(\d+)\]", x).groups() for x in lines] == [("1", "2"), ("2", "2")], p.stdout
+    assert all(re.search(r"ETA (\?|\d+s|\d+m\d\ds|\d+h\d\dm)$", x) for x in lines), lines
+    assert lines[-1].endswith("ETA 0s")
