@@ -32,11 +32,12 @@ set(SPHSW_GENERATED ${CMAKE_BINARY_DIR}/generated)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 add_custom_target(build_info ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SPHSW_GENERATED}/build_info.hpp
+          -DOUTPUT_PY=${SPHSW_GENERATED}/validate_build_info.py
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
           -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DVERSION=${PROJECT_VERSION}
           "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}"
           -P ${CMAKE_SOURCE_DIR}/reference/format/build_info.cmake
-  BYPRODUCTS ${SPHSW_GENERATED}/build_info.hpp
+  BYPRODUCTS ${SPHSW_GENERATED}/build_info.hpp ${SPHSW_GENERATED}/validate_build_info.py
   COMMENT "Recording git commit for provenance")
 
 enable_testing()
@@ -44,3 +45,4 @@ add_subdirectory(reference)
 add_subdirectory(cases)
 add_subdirectory(solver)
 add_subdirectory(tests)
+add_subdirectory(validate)

@@ -13,7 +13,8 @@ target_link_libraries(sphsw_case_files PUBLIC Eigen3::Eigen PRIVATE tomlplusplus
 include(GNUInstallDirs)
 target_compile_definitions(sphsw_case_files PRIVATE
   SPHSW_SOURCE_CATALOG_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  SPHSW_INSTALLED_CATALOG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sphsw/cases")
+  SPHSW_INSTALLED_CATALOG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sphsw/cases"
+  SPHSW_INSTALLED_CATALOG_RELATIVE="${CMAKE_INSTALL_DATADIR}/sphsw/cases")
 install(FILES ${case_catalog} DESTINATION ${CMAKE_INSTALL_DATADIR}/sphsw/cases)
 add_library(sphsw_cases INTERFACE)
 target_link_libraries(sphsw_cases INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,sphsw_case_files>")

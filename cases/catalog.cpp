@@ -77,8 +77,27 @@ std::string reference_kind_name(ReferenceKind k) {
   return "?";
 }
 
+namespace {
+
+// An installed program (cmake --install build --prefix P puts it in P/bin)
+// reads the catalog installed beside it, P/share/sphsw/cases, wherever P is
+// (the prefix given at install time need not be the configured one).
+std::string installed_catalog_beside_program() {
+#ifdef SPHSW_INSTALLED_CATALOG_RELATIVE
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  const fs::path dir = exe.parent_path().parent_path() / SPHSW_INSTALLED_CATALOG_RELATIVE;
+  if (exe.parent_path().filename() == "bin" && fs::is_directory(dir, ec)) return dir.string();
+#endif
+  return "";
+}
+
+} // namespace
+
 std::string catalog_directory() {
   if (const char* env = std::getenv("SPHSW_CATALOG_DIR"); env && *env) return env;
+  if (std::string installed = installed_catalog_beside_program(); !installed.empty()) return installed;
 #ifdef SPHSW_SOURCE_CATALOG_DIR
   if (fs::is_directory(SPHSW_SOURCE_CATALOG_DIR)) return SPHSW_SOURCE_CATALOG_DIR;
 #endif

@@ -14,3 +14,8 @@ target_link_libraries(sphsw_format PUBLIC Eigen3::Eigen PkgConfig::NETCDF MPI::M
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/spectral/CMakeLists.txt)
   add_subdirectory(spectral)
 endif()
+
+# The stored references, for an installed validate (share/sphsw/reference).
+include(GNUInstallDirs)
+install(DIRECTORY analytic data DESTINATION ${CMAKE_INSTALL_DATADIR}/sphsw/reference
+        FILES_MATCHING PATTERN "*.nc" PATTERN "spectral_rerun_*" EXCLUDE) # a test file, no reference

@@ -22,3 +22,5 @@ target_link_libraries(sphsw_solver PUBLIC sphsw_cases sphsw_format Eigen3::Eigen
 
 add_executable(sphsw cli/main.cpp cli/run_command.cpp cli/reference_command.cpp cli/cases_command.cpp)
 target_link_libraries(sphsw PRIVATE sphsw_solver CLI11::CLI11 MPI::MPI_C)
+include(GNUInstallDirs)
+install(TARGETS sphsw RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

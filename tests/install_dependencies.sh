@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libopenmpi-dev openmpi-bin libnetcdf-dev netcdf-bin
   libgtest-dev libcli11-dev libtomlplusplus-dev libsharp-dev
   python3-numpy python3-netcdf4 python3-matplotlib python3-pytest python3-jinja2
-  python3-xarray cdo
+  python3-xarray cdo python3-setuptools
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -23,6 +23,10 @@ and the campaign's steps (campaign.py strings them together):
   verdict       thresholds, statuses, the overall verdict
   tables        convergence tables, metrics.csv
   report        the report
+  progress      the `[k/n] ... ETA` of the runs as they finish
+and around them:
+  locations     the programs, references and output folders (source tree or installed)
+  version       what --version prints
 """
 
 __all__ = ["ValidationError"]

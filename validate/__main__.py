@@ -153,5 +153,10 @@ def main(argv=None, prog: str = "python3 -m validate") -> int:
         return EXIT_INPUT
 
 
+def console() -> None:
+    """The `sphsw-validate` command."""
+    sys.exit(main(prog="sphsw-validate"))
+
+
 if __name__ == "__main__":
     sys.exit(main())

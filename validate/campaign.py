@@ -27,7 +27,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import catalog, execute, plan, progress, tables, verdict
+from . import catalog, execute, locations, plan, progress, tables, verdict
 from .errors import ValidationError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -55,10 +55,10 @@ def main(a) -> int:
     if a.tier not in tiers:
         raise ValidationError(f"unknown tier {a.tier!r}; tiers: {', '.join(tiers)}")
     tier = tiers[a.tier]
-    sphsw = Path(a.sphsw) if a.sphsw else ROOT / "build" / "solver" / "sphsw"
+    sphsw = Path(a.sphsw) if a.sphsw else locations.program("sphsw")
     if not sphsw.exists():
         raise ValidationError(f"no solver at {sphsw}: build it first (bash tests/build.sh)")
-    spectral = Path(a.spectral) if a.spectral else ROOT / "build" / "reference" / "spectral" / "sphsw-spectral"
+    spectral = Path(a.spectral) if a.spectral else locations.program("sphsw-spectral")
     notes = []
     if a.no_spectral:
         spectral_ok = False
@@ -95,7 +95,7 @@ def main(a) -> int:
         log(f"  note: {n}")
     runner = execute.Runner(sphsw, spectral if spectral_ok else None, ranks, a.force, log, launcher,
                             cores, cases_dir)
-    ref_dir = Path(a.reference_dir) if a.reference_dir else ROOT / "reference"
+    ref_dir = Path(a.reference_dir) if a.reference_dir else locations.reference_dir()
 
     # Runs (subprocesses) in worker threads; reading netCDF (HDF5, not
     # thread-safe) only here in the main thread, as the runs finish.
@@ -196,8 +196,8 @@ def add_parser(sub) -> None:
                    help="MPI ranks per SPH run (default 1): R > 1 starts each SPH run as "
                         "mpirun -n R (or mpiexec; --oversubscribe with Open MPI when R "
                         "exceeds the cores) and runs cores // R of them in parallel")
-    p.add_argument("--out", default=str(ROOT / "runs"), help="runs directory (default runs/)")
-    p.add_argument("--report-dir", default=str(ROOT / "reports"),
+    p.add_argument("--out", default=str(locations.work_dir() / "runs"), help="runs directory (default runs/)")
+    p.add_argument("--report-dir", default=str(locations.work_dir() / "reports"),
                    help="reports directory (default reports/): writes <campaign-id>/ in it")
     p.add_argument("--campaign-id", help="default <tier>-<commit>[-dirty]")
     p.add_argument("--runs-key", help="run folder key instead of <commit12>[-dirty], to reuse "

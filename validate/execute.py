@@ -42,8 +42,15 @@ def git(*args) -> str:
 
 
 def commit_key() -> tuple[str, str, bool]:
-    full = git("rev-parse", "HEAD") or "unknown"
-    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    full = git("rev-parse", "HEAD")
+    if full:
+        dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    else:  # an installed copy: the commit it was built from (validate/version.py)
+        try:
+            from . import _build_info
+            full, dirty = _build_info.GIT_COMMIT, bool(_build_info.GIT_DIRTY)
+        except ImportError:
+            full, dirty = "unknown", False
     key = full[:12] + ("-dirty" if dirty else "")
     return full, key, dirty
 

@@ -47,7 +47,8 @@ def default_root() -> Path:
     here = Path.cwd() / "reference"
     if here.is_dir():
         return here
-    return Path(__file__).resolve().parent.parent / "reference"
+    from .locations import reference_dir
+    return reference_dir()
 
 
 def _number(value) -> float | None:

@@ -20,8 +20,9 @@ def commit_and_origin() -> tuple[str, str]:
                 f"installed, {_build_info.BUILD_TYPE} build")
     except ImportError:
         from .execute import commit_key
+        from .locations import in_source_tree
         full, key, _ = commit_key()
-        return ("unknown" if full == "unknown" else key), "source tree"
+        return ("unknown" if full == "unknown" else key), ("source tree" if in_source_tree() else "installed")
 
 
 def version_text(prog: str) -> str:

@@ -26,3 +26,5 @@ target_link_libraries(sphsw_spectral PUBLIC sphsw_format PkgConfig::SHARP Eigen3
 
 add_executable(sphsw-spectral main.cpp)
 target_link_libraries(sphsw-spectral PRIVATE sphsw_spectral sphsw_cases CLI11::CLI11 OpenMP::OpenMP_CXX)
+include(GNUInstallDirs)
+install(TARGETS sphsw-spectral RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
