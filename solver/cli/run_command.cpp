@@ -202,13 +202,9 @@ void add_parallel_figures(const Simulation& sim, const RunSummary& summary, form
                           "rebuild_bytes_per_step", "rebuild_messages_per_step", "exchange_seconds",
                           "particles_migrated"};
   for (int k = 0; k < K; ++k) {
-    std::string list;
-    for (int r = 0; r < ranks; ++r) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%s%.6g", r ? " " : "", all[K * r + k]);
-      list += buf;
-    }
-    a.text[std::string("rank_") + names[k]] = list; // one value per rank
+    std::vector<double> per_rank(static_cast<std::size_t>(ranks));
+    for (int r = 0; r < ranks; ++r) per_rank[r] = all[K * r + k];
+    a.number_lists[std::string("rank_") + names[k]] = per_rank; // one value per rank
   }
   a.numbers["neighbour_list_rebuilds"] = static_cast<double>(sim.rebuilds());
   a.numbers["remaps"] = static_cast<double>(sim.remaps());
@@ -253,6 +249,9 @@ RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, boo
   const bool terminal = ::isatty(STDERR_FILENO) && talk;
   const double end = schedule.output_times.back();
   const double t_start = sim.time();
+  // Outside a terminal (a log file, a campaign): a line at every output day
+  // and at least every tenth of the run, so a long run is never silent.
+  double next_tenth = 0.1, last_line_t = -1;
   auto progress = [&](double t, long steps, double wall, bool output) {
     if (!talk) return;
     const double rate = wall > 0 ? steps / wall : 0;
@@ -261,7 +260,11 @@ RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, boo
       std::fprintf(stderr, "\r  day %7.3f / %g   %7.1f steps/s   ETA %-8s", t / earth::day, end / earth::day, rate,
                    format_duration(eta_s).c_str());
       if (output && t >= end) std::fprintf(stderr, "\n");
-    } else if (output) {
+    } else {
+      const double fraction = end > t_start ? (t - t_start) / (end - t_start) : 1.0;
+      if ((!output && fraction < next_tenth - 1e-12) || t == last_line_t) return;
+      while (next_tenth <= fraction + 1e-12) next_tenth += 0.1;
+      last_line_t = t;
       std::fprintf(stderr, "  day %g of %g: %ld steps, %.1f steps/s, ETA %s\n", t / earth::day, end / earth::day,
                    steps, rate, format_duration(eta_s).c_str());
     }
@@ -283,7 +286,7 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   a.numbers["smoothing_length"] = out.init.smoothing_length;
   a.numbers["mean_neighbours"] = out.init.mean_neighbours;
   if (run.restart) {
-    a.text["restart_from"] = restart;
+    a.text["restart_from"] = format::portable_path(restart);
     a.numbers["restart_day"] = run.start_day;
   }
   if (!run.catalog_note.empty()) a.text["catalog_solver_settings"] = run.catalog_note;
