@@ -20,6 +20,7 @@ This module strings them together, writes metrics.json (docs/file_contract.md,
 from __future__ import annotations
 
 import concurrent.futures as cf
+import math
 import os
 import platform
 import shlex
@@ -27,7 +28,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import catalog, execute, plan, tables, verdict
+from . import catalog, execute, plan, report_folder, tables, verdict
 from .errors import ValidationError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -48,8 +49,75 @@ def machine() -> dict:
             "python": platform.python_version(), "numpy": numpy.__version__}
 
 
+def options(a) -> tuple[list[str] | None, list[int] | None, float | None]:
+    """(--cases, --particles, --days) checked before anything runs: one line and exit 2
+    for a bad value (issue 13, defect 12)."""
+    cases = particles = None
+    if a.cases is not None:
+        cases = [c.strip() for c in a.cases.split(",") if c.strip()]
+        if not cases:
+            raise ValidationError(f"--cases {a.cases!r} names no case")
+    if a.particles is not None:
+        particles = []
+        for x in a.particles.split(","):
+            try:
+                n = int(x.strip())
+            except ValueError:
+                raise ValidationError(f"--particles {a.particles!r}: {x.strip()!r} is not a "
+                                      f"whole number (e.g. --particles 642,2562)") from None
+            if n <= 0:
+                raise ValidationError(f"--particles {a.particles!r}: {n} is not a positive count")
+            particles.append(n)
+        if len(set(particles)) != len(particles):
+            raise ValidationError(f"--particles {a.particles!r} repeats a count")
+    if a.days is not None and not (math.isfinite(a.days) and a.days > 0):
+        raise ValidationError(f"--days {a.days:g}: the run length must be a positive number "
+                              f"of days")
+    if a.jobs < 0:
+        raise ValidationError(f"--jobs {a.jobs}: must be 0 (the cores) or more")
+    if a.ranks < 1:
+        raise ValidationError(f"--ranks {a.ranks}: must be 1 or more")
+    if a.campaign_id is not None and (not a.campaign_id or "/" in a.campaign_id
+                                      or a.campaign_id.startswith(".")):
+        raise ValidationError(f"--campaign-id {a.campaign_id!r}: a folder name (no '/', not "
+                              f"starting with '.')")
+    return cases, particles, a.days
+
+
+def default_id(tier: str, key: str, cases, particles, days) -> str:
+    """<tier>-<commit12>[-dirty], and what a subset changes, so that a subset never
+    replaces the whole tier's report (issue 13, defect 13):
+    e.g. smoke-0123456789ab-cases-W2-LSB-N642-days0.2."""
+    parts = [tier, key]
+    if cases:
+        parts += ["cases", *[c.upper() for c in cases]]
+    if particles:
+        parts.append("N" + "+".join(str(n) for n in particles))
+    if days is not None:
+        parts.append(f"days{days:g}")
+    return "-".join(parts)
+
+
+def unknown_cases(cases: list[str], entries: list[dict]) -> None:
+    known = {str(c["id"]).upper() for c in entries}
+    bad = [c for c in cases if c.upper() not in known]
+    if bad:
+        raise ValidationError(f"--cases: no case {', '.join(bad)} in the catalog (cases: "
+                              f"{', '.join(str(c['id']) for c in entries)})")
+
+
 def main(a) -> int:
+    try:
+        return campaign(a)
+    except execute.Interrupted as e:
+        print(f"validate: campaign stopped by {e}: its runs were stopped; finished runs are "
+              f"kept and reused by the next campaign", file=sys.stderr, flush=True)
+        return 128 + e.signum
+
+
+def campaign(a) -> int:
     t_start, started = time.monotonic(), execute.utc_now()
+    cases, particles, days = options(a)
     cases_dir = Path(a.cases_dir).resolve() if a.cases_dir else None
     tiers = plan.load_tiers(Path(a.tiers) if a.tiers else None)
     if a.tier not in tiers:
@@ -76,13 +144,13 @@ def main(a) -> int:
     if a.runs_key:
         key = a.runs_key
     runs_root = Path(a.out).resolve() / key
-    campaign_id = a.campaign_id or f"{a.tier}-{key}"
+    campaign_id = a.campaign_id or default_id(a.tier, key, cases, particles, days)
     report_dir = Path(a.report_dir).resolve() / campaign_id
     # validate compare plans both sides with HEAD's solver's reading of the catalog
     entries = catalog.load(Path(a.catalog_sphsw) if a.catalog_sphsw else sphsw, cases_dir)
-    cases = [c for c in a.cases.split(",") if c] if a.cases else None
-    particles = [int(x) for x in a.particles.split(",")] if a.particles else None
-    runs, skipped = plan.plan(entries, tier, runs_root, cases, spectral_ok, particles, a.days)
+    if cases:
+        unknown_cases(cases, entries)
+    runs, skipped = plan.plan(entries, tier, runs_root, cases, spectral_ok, particles, days)
     if not runs:
         raise ValidationError("the tier selects no runs")
     log = (lambda s: print(s, flush=True)) if not a.quiet else (lambda s: None)
@@ -118,7 +186,7 @@ def main(a) -> int:
 
     order = sorted(range(len(runs)), key=lambda i: -runs[i].cost_estimate())
     results: dict[int, dict] = {}
-    with cf.ThreadPoolExecutor(max_workers=jobs) as ex:
+    with runner.children.guard(), cf.ThreadPoolExecutor(max_workers=jobs) as ex:
         futs = {ex.submit(job, runs[i]): i for i in order}
         for f in cf.as_completed(futs):
             i = futs[f]
@@ -140,12 +208,16 @@ def main(a) -> int:
         },
         "overall": result, "cases": summary, "convergence": conv, "runs": rows,
     }
-    report_dir.mkdir(parents=True, exist_ok=True)
-    execute.write_json_atomic(report_dir / "metrics.json", metrics)
-    tables.write_csv(report_dir / "metrics.csv", rows)
-    if not a.no_report:
-        from . import report
-        report.write(report_dir, metrics)
+
+    def fill(folder: Path) -> None:
+        execute.write_json_atomic(folder / "metrics.json", metrics)
+        tables.write_csv(folder / "metrics.csv", rows)
+        if not a.no_report:
+            from . import report
+            report.write(folder, metrics)
+
+    # Written whole: a temporary folder, then renamed over the old one.
+    report_folder.write_whole(report_dir, fill)
     print_summary(metrics, report_dir, a.no_report)
     return 1 if result["status"] == "FAIL" else 0
 

@@ -21,6 +21,7 @@ import json
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import threading
 import time
@@ -119,6 +120,86 @@ def run_env(base: dict | None = None, euid: int | None = None) -> dict:
     return env
 
 
+class Interrupted(Exception):
+    """The campaign got SIGTERM, SIGINT or SIGHUP; its programs were stopped."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+class Children:
+    """The programs a campaign starts, which die with it (issue 13, defect 4).
+
+    Each starts in its own session (so that a signal to the group reaches
+    mpirun and its ranks alike) under `setpriv --pdeathsig TERM` (util-linux,
+    in every Debian): the kernel sends it SIGTERM when the thread that
+    started it dies, so even a campaign killed by SIGKILL leaves no orphan
+    to write run.nc later. `guard()` makes SIGTERM, SIGINT and SIGHUP of the
+    campaign stop them (SIGTERM, then SIGKILL after GRACE_SECONDS) and
+    raise Interrupted; no program starts after that.
+    """
+
+    GRACE_SECONDS = 5.0
+    SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.procs: set[subprocess.Popen] = set()
+        self.stopped = False
+        self.setpriv = shutil.which("setpriv")
+
+    def run(self, cmd: list[str], **kw) -> int:
+        """Run cmd to its end (kw as for Popen); its exit status."""
+        full = [self.setpriv, "--pdeathsig", "TERM", "--", *cmd] if self.setpriv else cmd
+        with self.lock:
+            if self.stopped:
+                raise OSError("the campaign is stopping")
+            p = subprocess.Popen(full, start_new_session=True, **kw)
+            self.procs.add(p)
+        try:
+            return p.wait()
+        finally:
+            with self.lock:
+                self.procs.discard(p)
+
+    def stop(self) -> int:
+        """Stop every running program; how many there were."""
+        with self.lock:
+            self.stopped = True
+            procs = list(self.procs)
+        for sig in (signal.SIGTERM, signal.SIGKILL):
+            for p in procs:
+                if p.poll() is None:
+                    try:
+                        os.killpg(p.pid, sig)
+                    except ProcessLookupError:
+                        pass
+            deadline = time.monotonic() + self.GRACE_SECONDS
+            while time.monotonic() < deadline and any(p.poll() is None for p in procs):
+                time.sleep(0.05)
+        return len(procs)
+
+    def guard(self):
+        """Context manager: the campaign's signals stop the programs, then raise Interrupted."""
+        children = self
+
+        class _Guard:
+            def __enter__(self):
+                def handler(signum, frame):
+                    children.stop()
+                    raise Interrupted(signum)
+                self.old = {s: signal.signal(s, handler) for s in children.SIGNALS}
+                return children
+
+            def __exit__(self, *exc):
+                for s, h in self.old.items():
+                    signal.signal(s, h)
+                return False
+
+        return _Guard()
+
+
 class Runner:
     def __init__(self, sphsw: Path, spectral: Path | None, ranks: int, force: bool, log,
                  launcher: MpiLauncher | None = None, cores: int | None = None,
@@ -133,6 +214,7 @@ class Runner:
         self.lock = threading.Lock()
         self.ref_locks: dict[str, threading.Lock] = {}
         self.made: set[str] = set()   # references made by this campaign (--force: once)
+        self.children = Children()
 
     def command(self, r: Run, out: Path) -> list[str]:
         # The solver applies the catalog's [solver] settings itself.
@@ -176,8 +258,8 @@ class Runner:
         t0, start = time.monotonic(), utc_now()
         try:
             with open(r.folder / "run.log", "w") as logf:
-                p = subprocess.run(cmd, stdout=logf, stderr=subprocess.STDOUT, env=self.env())
-            status = p.returncode
+                status = self.children.run(cmd, stdout=logf, stderr=subprocess.STDOUT,
+                                           env=self.env())
         except OSError:
             status = 127
         wall = time.monotonic() - t0
@@ -202,9 +284,16 @@ class Runner:
                 return path
             cmd = [str(self.sphsw), "reference", "--case", r.case, *variant_args(r.variant),
                    "--output-days", days_csv(r.output_days), "--out", str(path)]
-            p = subprocess.run(cmd, capture_output=True, text=True, env=self.env())
-            if p.returncode != 0 or not path.exists():
-                raise ValidationError(f"sphsw reference failed: {p.stderr.strip()}")
+            err = path.with_name(path.name + ".log")
+            try:
+                with open(err, "w") as logf:
+                    status = self.children.run(cmd, stdout=subprocess.DEVNULL, stderr=logf,
+                                               env=self.env())
+                text = err.read_text(errors="replace").strip()
+            finally:
+                err.unlink(missing_ok=True)
+            if status != 0 or not path.exists():
+                raise ValidationError(f"sphsw reference failed (exit status {status}): {text}")
             self.made.add(str(path))
             return path
 

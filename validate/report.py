@@ -17,6 +17,7 @@ import base64
 import json
 import math
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -443,10 +444,23 @@ round-off or zero (zero is drawn at 1e-17); topography (W5, LSB) exerts a torque
 """
 
 
+def complete_rows(runs: list[dict]) -> list[dict]:
+    """Rows with every key the report reads (None where a run was not scored: an ERROR
+    row of an older metrics.json has only its identity, status and reasons)."""
+    keys = (*verdict.SCORED_KEYS, "thresholds", "thresholds_note", "reasons", "notes")
+    out = []
+    for r in runs:
+        r = dict(r)
+        for k in keys:
+            r.setdefault(k, [] if k in ("reasons", "notes") else None)
+        out.append(r)
+    return out
+
+
 def write(report_dir: Path, m: dict) -> None:
     report_dir = Path(report_dir)
     report_dir.mkdir(parents=True, exist_ok=True)
-    runs = m["runs"]
+    runs = complete_rows(m["runs"])
     heads = headline_runs(runs)
     maps = {}
     for case, r in heads.items():
@@ -482,11 +496,30 @@ def write(report_dir: Path, m: dict) -> None:
         os.replace(tmp, report_dir / name)
 
 
+GENERATED = ("index.md", "index.html")
+
+
 def main(a) -> int:
+    from . import report_folder
+    from .errors import ValidationError
     path = Path(a.metrics)
-    m = json.loads(path.read_text())
-    write(path.parent, m)
-    print(path.parent / "index.html")
+    try:
+        m = json.loads(path.read_text())
+    except (OSError, ValueError) as e:
+        raise ValidationError(f"{path}: cannot read a metrics.json ({e})") from None
+    if not isinstance(m, dict) or "campaign" not in m or "runs" not in m:
+        raise ValidationError(f"{path}: not a campaign's metrics.json (no 'campaign' and 'runs')")
+    folder = path.resolve().parent
+
+    def fill(tmp: Path) -> None:
+        # Everything of the folder but what the report draws is kept.
+        for f in folder.iterdir():
+            if f.is_file() and f.name not in GENERATED and f.suffix != ".png":
+                shutil.copy2(f, tmp / f.name)
+        write(tmp, m)
+
+    report_folder.write_whole(folder, fill)
+    print(folder / "index.html")
     return 0
 
 

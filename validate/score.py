@@ -69,6 +69,24 @@ def _height(run: fields.FieldFile, ref: fields.FieldFile):
     return h + run.hs, h_ref + ref.hs, "h+hs"
 
 
+def same_case(run: fields.FieldFile, ref: fields.FieldFile) -> list[str]:
+    """Raise unless run and reference are the same case and variant (alpha,
+    perturbed; issue 13, defect 8); the notes when a file does not say."""
+    rc, fc = run.case.strip(), ref.case.strip()
+    if not rc or not fc:
+        who = run.path if not rc else ref.path
+        return [f"{who} has no 'case' attribute: case and variant not checked"]
+    if rc.upper() != fc.upper():
+        raise ValidationError(f"{run.path} is case {rc}, its reference {ref.path} is case {fc}")
+    for k in reference.VARIANT_PARAMETERS:
+        if k in run.attrs or k in ref.attrs:
+            if not reference._same(run.attrs.get(k), ref.attrs.get(k), None, k):
+                raise ValidationError(
+                    f"{run.path} is {rc} {k}={run.attrs.get(k, 0)}, its reference {ref.path} "
+                    f"has {k}={ref.attrs.get(k, 0)}")
+    return []
+
+
 def _cost(run: fields.FieldFile) -> dict:
     diag = run.diagnostics
     wall = run.attrs.get("wall_seconds")
@@ -106,6 +124,7 @@ def score(run_path, reference_path=None, time_days: float | None = None,
                                         run_days=[float(run.days[i]) for i in run_indices],
                                         exclude=run.path)
     ref = fields.read(reference_path)
+    identity_notes = same_case(run, ref)
     fields.same_grid(run, ref)
     for f in (run, ref):
         for name in ("h", "u", "v"):
@@ -119,7 +138,7 @@ def score(run_path, reference_path=None, time_days: float | None = None,
                                   f"(has days {_days_list(ref.days)})")
         pairs.append((i, j))
 
-    notes: list[str] = []
+    notes: list[str] = list(identity_notes)
     reasons: list[str] = []
     height, height_ref, height_measure = _height(run, ref)
     with_zeta = ref.has("zeta") and run.has("zeta")

@@ -7,7 +7,8 @@ Statuses of a run (kept apart in the summary):
     FAIL    scored, and invalid or over a threshold (a missed threshold)
     ERROR   failed to run or to score (non-zero exit, no output, bad file)
     NOREF   ran, but there is no reference to score it against
-    XFAIL   FAIL or ERROR of a case the catalog marks expected_failure
+    XFAIL   FAIL of a case the catalog marks expected_failure (a run that
+            crashed or could not be scored is ERROR, always: issue 13)
     XPASS   PASS of such a case where its thresholds applied (noted; does
             not fail the campaign)
 
@@ -31,6 +32,14 @@ from .plan import DAYS_TOL, Run, days_csv
 NORMS = score.NORM_KEYS
 DRIFTS = tuple(f"{p}{n}_drift" for n in score.DRIFT_NAMES for p in ("", "max_abs_"))
 FAILING = ("FAIL", "ERROR")
+# Every row has these keys, None until scored, so that a row of a run that
+# failed to run reads like any other (the report, the CSV).
+SCORED_KEYS = ("reference", "time_days", "height_measure", *NORMS, *DRIFTS, "wall_seconds",
+               "core_seconds", "steps", "verdict", "stability", "per_time", "drift_series",
+               "provenance")
+# sphsw's exit status for a run it stopped as unstable (NaN, h <= 0, ...):
+# an invalid result (FAIL), not a crash (ERROR).
+EXIT_UNSTABLE = 3
 
 
 def thresholds_for(r: Run) -> tuple[dict, str | None]:
@@ -61,9 +70,14 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
            "run_folder": str(r.folder), "run_file": str(r.run_file),
            "command": rec.get("command"), "reused": rec.get("reused", False),
            "wall_seconds_measured": rec.get("wall_seconds_measured"),
-           "reference_kind": r.reference_kind, "reasons": [], "notes": []}
+           "reference_kind": r.reference_kind, "reasons": [], "notes": [],
+           **{k: None for k in SCORED_KEYS}}
     xfail = expected_failure(r)
     row["expected_failure"] = xfail
+    if rec.get("exit_status") == EXIT_UNSTABLE and r.method == "sph":
+        row.update(status="FAIL", verdict="FAIL")
+        row["reasons"].append(f"unstable: {rec.get('error', 'exit status 3')}")
+        return finish_status(row, xfail)
     if rec.get("exit_status") != 0:
         row.update(status="ERROR", verdict=None)
         row["reasons"].append(f"failed to run: {rec.get('error', 'unknown error')}")
@@ -91,9 +105,7 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
         row.update(status="ERROR", verdict=None)
         row["reasons"].append(f"failed to score: {e}")
         return finish_status(row, xfail)
-    for k in ("reference", "time_days", "height_measure", *NORMS, *DRIFTS, "wall_seconds",
-              "core_seconds", "steps", "verdict", "stability", "per_time", "drift_series",
-              "provenance"):
+    for k in SCORED_KEYS:
         row[k] = s.get(k)
     row["reasons"] += s["reasons"]
     row["notes"] += s["notes"]
@@ -124,10 +136,11 @@ def cost_only(row: dict, r: Run) -> None:
 
 
 def finish_status(row: dict, xfail: str | None) -> dict:
-    """Expected failures: FAIL/ERROR -> XFAIL; PASS -> XPASS only where the catalog's
-    thresholds applied (a valid run outside them stays PASS, with the note)."""
+    """Expected failures: FAIL -> XFAIL; PASS -> XPASS only where the catalog's
+    thresholds applied (a valid run outside them stays PASS, with the note).
+    ERROR stays ERROR: a crash is not the expected failure of a scheme."""
     if xfail:
-        if row["status"] in FAILING:
+        if row["status"] == "FAIL":
             row["status"] = "XFAIL"
         elif row["status"] == "PASS" and row.get("thresholds"):
             row["status"] = "XPASS"

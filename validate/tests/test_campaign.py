@@ -219,7 +219,7 @@ def test_expected_failure_and_thresholds():
     row = {"status": "FAIL", "notes": []}
     assert verdict.finish_status(row, "why")["status"] == "XFAIL"
     row = {"status": "ERROR", "notes": []}
-    assert verdict.finish_status(row, "why")["status"] == "XFAIL"
+    assert verdict.finish_status(row, "why")["status"] == "ERROR"   # a crash is ERROR, always (issue 13)
     row = {"status": "PASS", "notes": [], "thresholds": {}}
     assert verdict.finish_status(row, "why")["status"] == "PASS"   # thresholds n/a
     row = {"status": "PASS", "notes": [], "thresholds": {"l2_h": 1e-3}}

@@ -218,3 +218,28 @@ def test_real_command_line_from_project_root(tmp_path, ref):
     help_ = subprocess.run([sys.executable, "-m", "validate", "score", "--help"],
                            cwd=PROJECT_ROOT, capture_output=True, text=True)
     assert help_.returncode == 0 and "--reference" in help_.stdout
+
+
+@pytest.mark.parametrize("run_attrs, ref_attrs, message", [
+    ({"case": "W2"}, {"case": "W3"}, "is case W2, its reference"),
+    ({"case": "W2", "alpha": 0.05}, {"case": "W2", "alpha": 0.0}, "alpha=0.05, its reference"),
+    ({"case": "W2", "alpha": 1.5707963267948966}, {"case": "W2"}, "alpha=1.57"),
+    ({"case": "GAL", "perturbed": 1}, {"case": "GAL", "perturbed": 0}, "perturbed=1"),
+])
+def test_run_of_another_case_or_variant_is_bad_input(tmp_path, capsys, run_attrs, ref_attrs,
+                                                     message):
+    """Issue 13, defect 8: a W2 run against a W3 reference (or another alpha) is exit 2,
+    one line naming both, nothing on stdout; the files are left as they were."""
+    ref = syn.write(tmp_path / "ref.nc", DAYS, w2_like(len(DAYS)),
+                    attrs={"method": "analytic", "alpha": 0.0, **ref_attrs})
+    run = run_file(tmp_path, **run_attrs)
+    before = {p: p.read_bytes() for p in (ref, run)}
+    code, out, err = cli(capsys, run, "--reference", ref)
+    assert code == 2 and out == "", (code, out, err)
+    assert err.startswith("validate: ") and message in err and err.count("\n") == 1, err
+    assert {p: p.read_bytes() for p in (ref, run)} == before
+
+
+def test_same_case_and_variant_scores(tmp_path, capsys, ref):
+    code, out, _ = cli(capsys, run_file(tmp_path, alpha=1e-12), "--reference", ref)
+    assert code == 0 and json.loads(out)["l2_h"] == 0.0

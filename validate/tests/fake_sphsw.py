@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""A fake sphsw for the campaign's tests: `cases --json` prints a two-case
+catalog (W2, and W3 marked expected_failure, both with analytic
+references), `run` and `reference` write small files of the file contract
+(synthetic.py) within a second. Its behaviour per case comes from
+FAKE_SPHSW, e.g. `W3=crash,W2=sleep:3`:
+
+    crash       print an error line and exit 1, no file
+    unstable    print an error line and exit 3 (sphsw's "stopped as unstable")
+    sleep:S     sleep S seconds, then write the run file as usual
+
+Each `run` writes its pid to $FAKE_SPHSW_PIDS/<pid> when that is set, so a
+test can check that no run outlives its campaign.
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+VARIANT = {"name": "alpha=0", "slug": "alpha0", "alpha": 0.0, "days": 1.0,
+           "output_days": [1.0], "reference": "analytic"}
+
+
+def entry(cid, thresholds):
+    return {"id": cid, "title": f"fake {cid}", "source": "test", "file": f"{cid}.toml",
+            "reference": "analytic", "available": True, "reason": "", "physics": {},
+            "parameters": {}, "days": 1.0, "output_days": [1.0], "ladder": [642],
+            "variants": [dict(VARIANT)], "thresholds": thresholds, "solver": {},
+            "spectral": None}
+
+
+CATALOG = [entry("W2", {}), entry("W3", {"expected_failure": "a fake expected failure"})]
+
+
+def behaviour(case):
+    for item in os.environ.get("FAKE_SPHSW", "").split(","):
+        if "=" in item:
+            k, v = item.split("=", 1)
+            if k.strip().upper() == case.upper():
+                return v.strip()
+    return ""
+
+
+def main():
+    if sys.argv[1:3] == ["cases", "--json"]:
+        print(json.dumps(CATALOG))
+        return 0
+    p = argparse.ArgumentParser()
+    p.add_argument("command")
+    p.add_argument("-q", action="store_true")
+    p.add_argument("--case")
+    p.add_argument("--alpha", type=float, default=0.0)
+    p.add_argument("--particles", type=int, default=642)
+    p.add_argument("--days", type=float)
+    p.add_argument("--output-days")
+    p.add_argument("--out")
+    a = p.parse_args()
+    how = behaviour(a.case)
+    if a.command == "run":
+        if os.environ.get("FAKE_SPHSW_PIDS"):
+            Path(os.environ["FAKE_SPHSW_PIDS"], str(os.getpid())).write_text(a.out)
+        if how == "crash":
+            print("sphsw: error: a fake crash", file=sys.stderr)
+            return 1
+        if how == "unstable":
+            print("sphsw: error: unstable at step 7, day 0.5: h <= 0 at particle 3",
+                  file=sys.stderr)
+            return 3
+        if how.startswith("sleep:"):
+            time.sleep(float(how.split(":", 1)[1]))
+    import numpy as np
+    from validate.tests import synthetic as syn
+    days = [float(x) for x in a.output_days.split(",")]
+    th, _ = syn.lat_lon_mesh()
+    shape = (len(days),) + th.shape
+    err = 0.0 if a.command == "reference" else 1e-3
+    fl = {"h": np.broadcast_to(1000 + 200 * np.cos(th) ** 2 * (1 + err * np.sin(th)),
+                               shape).copy(),
+          "u": np.broadcast_to(20 * np.cos(th), shape).copy(), "v": np.zeros(shape)}
+    tmp = a.out + f".partial.{os.getpid()}"
+    if a.command == "reference":
+        syn.write(tmp, days, fl, attrs={"case": a.case, "alpha": a.alpha})
+    else:
+        syn.write(tmp, days, fl,
+                  attrs=syn.run_attrs(case=a.case, alpha=a.alpha, resolution=f"N{a.particles}",
+                                      run_days=a.days, completed=1, ranks=1),
+                  diag=syn.diagnostics(days=days[-1], h_min=1000, h_max=1200))
+    os.replace(tmp, a.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
