@@ -41,7 +41,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="where to look up references (default ./reference)")
     s.add_argument("--time-days", metavar="D", type=float,
                    help="score only the output at day D (default: every run output time, "
-                        "headline numbers at the last)")
+                        "headline numbers at the last); the day of a file without time")
+    s.add_argument("--var", metavar="h=NAME,u=NAME,v=NAME",
+                   help="the run file's variable names for h (depth), u, v, zeta, hs, for "
+                        "another model's output (default: the names themselves)")
     s.add_argument("--indent", type=int, default=2, help="JSON indent (default 2)")
 
     c = sub.add_parser("convergence", help="convergence table over a resolution ladder",
@@ -69,7 +72,9 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _score(a) -> int:
-    result = score.jsonable(score.score(a.run, a.reference, a.time_days, a.reference_dir))
+    from . import fields
+    names = fields.parse_names(a.var)
+    result = score.jsonable(score.score(a.run, a.reference, a.time_days, a.reference_dir, names))
     print(json.dumps(result, indent=a.indent, allow_nan=False))
     return EXIT_PASS if result["verdict"] == "PASS" else EXIT_FAIL
 

@@ -78,3 +78,58 @@ def exact_cell_areas(lat_bounds_deg: np.ndarray, lon_bounds_deg: np.ndarray,
 def bounds_from_centres(centres: np.ndarray, start: float, stop: float) -> np.ndarray:
     """Edges of a regular cell-centred axis, rebuilt from its centres' count."""
     return regular_bounds(len(centres), start, stop)
+
+
+# --- Any model's regular longitude-latitude or Gaussian grid -----------------
+#
+# Another model's file may have no cell bounds: they are worked out from the
+# centres. Latitudes: the regular cell-centred edges when the centres are
+# those of n equal cells; the Gaussian edges when they are the Gauss-Legendre
+# latitudes of n points (sin of the edges = -1 + the cumulative Gauss weights,
+# so that each cell's exact area is its quadrature weight: the grid cells
+# cdo and the spectral models assign to a Gaussian grid); otherwise midway
+# between centres, the poles closing the end cells. Longitudes: a regular
+# global axis, edges midway between centres (periodic).
+
+# Gaussian latitudes in files are printed to 4-6 decimals; the nodes of
+# neighbouring counts differ by far more (> 0.01 deg up to n = 2000).
+GAUSSIAN_TOL_DEG = 1e-3
+
+
+def gaussian_latitudes(n: int) -> np.ndarray:
+    """The n Gauss-Legendre latitudes [deg], south to north."""
+    x, _ = np.polynomial.legendre.leggauss(n)
+    return np.degrees(np.arcsin(x))
+
+
+def gaussian_bounds(n: int) -> np.ndarray:
+    """The n + 1 edges [deg] of a Gaussian grid: sin(edge) = -1 + cumulative weights."""
+    _, w = np.polynomial.legendre.leggauss(n)
+    s = np.concatenate([[-1.0], -1.0 + np.cumsum(w)])
+    s[-1] = 1.0
+    return np.degrees(np.arcsin(np.clip(s, -1.0, 1.0)))
+
+
+def latitude_bounds(lat: np.ndarray, where: str) -> tuple[np.ndarray, str]:
+    """(edges south to north, kind) of latitude centres given south to north."""
+    lat = np.asarray(lat, dtype=float)
+    n = lat.size
+    if n < 2 or np.any(np.diff(lat) <= 0) or lat[0] <= -90.0 or lat[-1] >= 90.0:
+        raise ValidationError(f"{where}: lat must be strictly monotonic inside (-90, 90)")
+    if np.max(np.abs(lat - regular_centres(n, -90.0, 90.0))) <= COORD_TOL_DEG:
+        return regular_bounds(n, -90.0, 90.0), "regular"
+    if np.max(np.abs(lat - gaussian_latitudes(n))) <= GAUSSIAN_TOL_DEG:
+        return gaussian_bounds(n), "Gaussian"
+    mid = 0.5 * (lat[1:] + lat[:-1])
+    return np.concatenate([[-90.0], mid, [90.0]]), "irregular latitudes"
+
+
+def longitude_bounds(lon: np.ndarray, where: str) -> np.ndarray:
+    """Edges of a regular global longitude axis (centres increasing)."""
+    lon = np.asarray(lon, dtype=float)
+    n = lon.size
+    d = 360.0 / n if n else 0.0
+    if n < 2 or np.max(np.abs(np.diff(lon) - d)) > 1e-6 * d:
+        raise ValidationError(f"{where}: lon is not a regular global axis "
+                              f"({n} longitudes, spacing 360/{n} expected)")
+    return np.concatenate([lon - 0.5 * d, [lon[-1] + 0.5 * d]])

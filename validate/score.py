@@ -106,8 +106,11 @@ def _cost(run: fields.FieldFile) -> dict:
 
 
 def score(run_path, reference_path=None, time_days: float | None = None,
-          reference_dir=None) -> dict:
-    run = fields.read(run_path)
+          reference_dir=None, names: dict[str, str] | None = None) -> dict:
+    """names: the run file's variables for h, u, v, zeta, hs (--var), for another
+    model's output; a run on another grid is remapped conservatively to the
+    reference's (fields.remapped)."""
+    run = fields.read(run_path, names, time_days)
     if run.days.size == 0:
         raise ValidationError(f"{run.path}: no output times")
     if time_days is not None:
@@ -125,7 +128,14 @@ def score(run_path, reference_path=None, time_days: float | None = None,
                                         exclude=run.path)
     ref = fields.read(reference_path)
     identity_notes = same_case(run, ref)
-    fields.same_grid(run, ref)
+    if not fields.on_same_grid(run, ref):
+        if run.lat.size * run.lon.size > 0 and ref.grid.startswith("regular"):
+            identity_notes.append(f"run on the {run.grid} grid remapped to the reference's "
+                                  f"{ref.grid} grid (first-order conservative, exact cell "
+                                  f"overlaps: validate/remap.py)")
+            run = fields.remapped(run, ref)
+        else:
+            fields.same_grid(run, ref)
     for f in (run, ref):
         for name in ("h", "u", "v"):
             f.require(name)

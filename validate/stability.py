@@ -6,7 +6,8 @@
      days, as the solver's run command writes it), compared with the last
      output time and the last diagnostics time;
   3. the reference's last output time (a run is expected to cover it);
-  otherwise unknown (null), which is reported but does not fail.
+  otherwise (and for a file of one state without time, scored at the day
+  given) unknown (null), which is reported but does not fail.
 - finite: no NaN or Inf anywhere in the run file (every variable of the
   root group, particles, diagnostics) nor in the reference. A NaN in only
   one of the two files is a failure; nothing is skipped.
@@ -40,6 +41,8 @@ def _finished(run: FieldFile, reference: FieldFile | None) -> tuple[bool | None,
             return bool(int(run.attrs["completed"])), "attribute completed"
         except (TypeError, ValueError):
             return False, f"attribute completed = {run.attrs['completed']!r} is not 0/1"
+    if run.timeless:
+        return None, "one state without a time coordinate (at --time-days)"
     ends = [float(run.days[-1])] if run.days.size else []
     diag = run.diagnostics
     if diag is not None and "time" in diag.variables and diag.variables["time"].size:

@@ -40,7 +40,9 @@ def test_missing_variable_fails_loudly(tmp_path):
         f.require("u")
 
 
-def test_missing_cell_area_or_coordinate_fails(tmp_path):
+def test_no_cell_area_or_bounds_gives_the_exact_areas_and_no_lat_fails(tmp_path):
+    """Issue 14: another model's file has no cell_area: the areas are the exact
+    ones of the regular grid's cells (grid.py), bitwise those of a contract file."""
     import netCDF4
     p = tmp_path / "f.nc"
     with netCDF4.Dataset(p, "w") as ds:
@@ -50,7 +52,14 @@ def test_missing_cell_area_or_coordinate_fails(tmp_path):
         ds.createVariable("time", "f8", ("time",))[:] = 0
         ds.createVariable("lat", "f8", ("lat",))[:] = np.arange(180) - 89.5
         ds.createVariable("lon", "f8", ("lon",))[:] = np.arange(360) + 0.5
-    with pytest.raises(ValidationError, match="no variable 'cell_area'"):
+        ds.createVariable("h", "f8", ("time", "lat", "lon"))[:] = 1.0
+    f = fields.read(p)
+    g = fields.read(syn.write(tmp_path / "g.nc", [0], syn.constant_fields(1)))
+    assert np.array_equal(f.area, g.area) and f.grid == "regular 180x360"
+    with netCDF4.Dataset(p, "w") as ds:
+        ds.createDimension("lat", 180)
+        ds.createVariable("time", "f8", ())
+    with pytest.raises(ValidationError, match="no variable 'lat'"):
         fields.read(p)
 
 
@@ -61,10 +70,34 @@ def test_wrong_cell_area_fails(tmp_path):
         fields.read(syn.write(tmp_path / "f.nc", [0], syn.constant_fields(1), cell_area=wrong))
 
 
-def test_shifted_grid_fails(tmp_path):
-    lat, _, _, _ = syn.coords()
-    with pytest.raises(ValidationError, match="lat is not"):
-        fields.read(syn.write(tmp_path / "f.nc", [0], syn.constant_fields(1), lat=lat[::-1]))
+def test_north_to_south_and_shifted_longitudes_read_as_the_contract(tmp_path):
+    """A file stored north to south from -180 (as many models write) reads as the
+    same fields south to north from 0; a latitude axis out of order fails."""
+    import netCDF4
+    lat, lon, _, _ = syn.coords()
+    th, la = syn.lat_lon_mesh()
+    h = (1000 + 50 * np.sin(th) + 10 * np.cos(la) * np.cos(th))[None]
+    ref = fields.read(syn.write(tmp_path / "a.nc", [0], {"h": h}))
+    p = tmp_path / "b.nc"
+    roll = np.r_[180:360, 0:180]
+    with netCDF4.Dataset(p, "w") as ds:
+        ds.createDimension("time", 1)
+        ds.createDimension("latitude", 180)
+        ds.createDimension("longitude", 360)
+        ds.createVariable("time", "f8", ("time",))[:] = 0
+        ds.createVariable("latitude", "f8", ("latitude",))[:] = lat[::-1]
+        ds.createVariable("longitude", "f8", ("longitude",))[:] = np.where(lon[roll] >= 180,
+                                                                           lon[roll] - 360,
+                                                                           lon[roll])
+        ds.createVariable("h", "f8", ("time", "latitude", "longitude"))[:] = h[:, ::-1][..., roll]
+    f = fields.read(p)
+    assert np.array_equal(f.lat, ref.lat) and np.array_equal(f.lon, ref.lon)
+    assert np.array_equal(f.fields["h"], ref.fields["h"])
+    assert np.allclose(f.area, ref.area, rtol=1e-13, atol=0)
+    bad = lat.copy()
+    bad[[3, 4]] = bad[[4, 3]]
+    with pytest.raises(ValidationError, match="lat must be strictly monotonic"):
+        fields.read(syn.write(tmp_path / "c.nc", [0], syn.constant_fields(1), lat=bad))
 
 
 def test_grid_mismatch_fails(tmp_path):
@@ -94,11 +127,24 @@ def test_days_inconsistent_with_time_fails(tmp_path):
         fields.read(p)
 
 
-def test_time_not_in_seconds_fails(tmp_path):
+@pytest.mark.parametrize("units, factor", [("days since 2000-01-01", 86400.0),
+                                           ("hours since 1979-01-01 00:00:00", 3600.0),
+                                           ("minutes", 60.0), ("s", 1.0)])
+def test_time_in_other_cf_units(tmp_path, units, factor):
+    """CF units '<unit> since <date>': the date is the start; times convert to seconds."""
+    import netCDF4
+    p = syn.write(tmp_path / "f.nc", [0, 1], syn.constant_fields(2), write_days=False)
+    with netCDF4.Dataset(p, "a") as ds:
+        ds["time"].units = units
+        ds["time"][:] = [0.0, 86400.0 / factor]
+    assert np.allclose(fields.read(p).days, [0.0, 1.0], rtol=1e-15, atol=0)
+
+
+def test_time_in_unknown_units_fails(tmp_path):
     import netCDF4
     p = syn.write(tmp_path / "f.nc", [0, 1], syn.constant_fields(2))
     with netCDF4.Dataset(p, "a") as ds:
-        ds["time"].units = "days since 2000-01-01"
+        ds["time"].units = "fortnights since 2000-01-01"
     with pytest.raises(ValidationError, match="time units"):
         fields.read(p)
 
