@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libopenmpi-dev openmpi-bin libnetcdf-dev netcdf-bin
   libgtest-dev libcli11-dev libtomlplusplus-dev libfftw3-dev libsharp-dev
   python3-numpy python3-netcdf4 python3-matplotlib python3-pytest python3-jinja2
-  cdo
+  cdo chromium python3-cartopy
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -28,7 +28,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import catalog, execute, plan, report_folder, tables, verdict
+from . import catalog, execute, metrics_paths, plan, report_folder, tables, verdict
 from .errors import ValidationError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -209,12 +209,15 @@ def campaign(a) -> int:
         "overall": result, "cases": summary, "convergence": conv, "runs": rows,
     }
 
+    # No path of this machine in the files: relative to the report folder.
+    written = metrics_paths.relative(metrics, report_dir)
+
     def fill(folder: Path) -> None:
-        execute.write_json_atomic(folder / "metrics.json", metrics)
-        tables.write_csv(folder / "metrics.csv", rows)
+        execute.write_json_atomic(folder / "metrics.json", written)
+        tables.write_csv(folder / "metrics.csv", written["runs"])
         if not a.no_report:
             from . import report
-            report.write(folder, metrics)
+            report.write(folder, written, base=report_dir)
 
     # Written whole: a temporary folder, then renamed over the old one.
     report_folder.write_whole(report_dir, fill)

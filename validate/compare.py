@@ -101,7 +101,12 @@ def load_metrics(path: Path) -> dict:
     for r in m["runs"]:
         if not all(k in r for k in ("case", "variant", "method", "resolution", "days")):
             raise ValidationError(f"{path}: a run without case, variant, method, resolution, days")
-    return m
+    from . import metrics_paths
+    # its paths are relative to its folder; a baseline kept apart finds its runs in
+    # runs/ or in the comparison cache
+    root = Path(__file__).resolve().parent.parent
+    search = [root / "runs", revisions.cache_root(root) / "runs"]
+    return metrics_paths.resolve(m, path.parent, search)
 
 
 def parse_side(spec: str, role: str, repo: Path | None, cache: Path) -> Side:

@@ -15,6 +15,16 @@ The observed order between neighbouring rungs 1 (coarser) and 2 (finer) is
 and the least-squares order is the slope of log e against log dx over the
 whole ladder. A NaN order (a NaN, zero or negative error) or an
 implausible one (outside [ORDER_MIN, ORDER_MAX]) fails the table.
+
+The verdict of a table (`verdict`):
+  - "round-off": fewer than two rungs have an error above ROUNDOFF, i.e. the
+    method is exact here to rounding (e.g. the spectral model on W2, 7e-15):
+    no order is computed from rounding noise, and the table passes;
+  - with the case's expected order (catalog [thresholds] `order`), "pass"
+    when the least-squares order over the rungs above round-off is at least
+    expected - ORDER_SLACK, else "FAIL";
+  - without one, "measured" (the order is shown, not judged), still failing
+    on a NaN or implausible order.
 """
 
 from __future__ import annotations
@@ -32,6 +42,18 @@ from .errors import ValidationError
 # error was spurious or the fine one accidentally tiny.
 ORDER_MIN = -0.5
 ORDER_MAX = 12.0
+
+# Errors at or below this are rounding: double precision (eps 2.2e-16) over
+# 1e3-1e4 time steps and a 64800-cell quadrature accumulates up to ~1e-12
+# relative; the smallest discretisation error of any catalog run is ~1e-5
+# (W2, N = 40962: 9.7e-5; docs/solver.md).
+ROUNDOFF = 1e-12
+
+# A ladder of rungs 4x apart in N (dx halved) measures the order of W2 as
+# 2.0 (docs/solver.md: 1.61e-3, 3.87e-4, 9.65e-5, orders 2.06, 2.00). 0.5
+# below the expected order still passes that scatter and fails a scheme that
+# has dropped to first order.
+ORDER_SLACK = 0.5
 
 _RESOLUTION = re.compile(r"^\s*([NT])(\d+)\s*$", re.IGNORECASE)
 
@@ -76,12 +98,14 @@ def plausible(p: float) -> bool:
     return math.isfinite(p) and ORDER_MIN <= p <= ORDER_MAX
 
 
-def table(entries, measure: str = "error") -> dict:
+def table(entries, measure: str = "error", expected_order: float | None = None) -> dict:
     """Convergence table from (resolution, error) pairs, any order.
 
     Returns {"measure", "kind", "rows": [{"resolution", "n", "spacing",
-    "error", "order"}...] coarse to fine (order vs the previous row, None on
-    the first), "least_squares_order", "pass", "reasons"}.
+    "error", "order", "roundoff"}...] coarse to fine (order vs the previous
+    row, None on the first and between rungs at round-off),
+    "least_squares_order" (over the rungs above round-off), "expected_order",
+    "verdict", "pass", "reasons"}.
     """
     entries = list(entries)
     if len(entries) < 2:
@@ -103,20 +127,40 @@ def table(entries, measure: str = "error") -> dict:
     rows, reasons = [], []
     for i, (_, n, res, err) in enumerate(parsed):
         dx = spacing(kind, n)
-        row = {"resolution": res, "n": n, "spacing": dx, "error": err, "order": None}
-        if i:
+        at_roundoff = math.isfinite(err) and 0 <= err <= ROUNDOFF
+        row = {"resolution": res, "n": n, "spacing": dx, "error": err, "order": None,
+               "roundoff": at_roundoff}
+        if i and not at_roundoff and not rows[-1]["roundoff"]:
             prev = rows[-1]
             p = order(prev["error"], err, prev["spacing"], dx)
             row["order"] = p
             if not plausible(p):
                 reasons.append(f"{measure}: order {p:.3g} between {prev['resolution']} and {res} "
                                f"is NaN or outside [{ORDER_MIN}, {ORDER_MAX}]")
-        if not (math.isfinite(err) and err > 0):
-            reasons.append(f"{measure}: error at {res} is {err!r} (must be finite and > 0)")
+        if not (math.isfinite(err) and err >= 0) or (err == 0 and not at_roundoff):
+            reasons.append(f"{measure}: error at {res} is {err!r} (must be finite and >= 0)")
         rows.append(row)
-    ls = least_squares_order([r["error"] for r in rows], [r["spacing"] for r in rows])
+    for a, b in zip(rows[:-1], rows[1:]):
+        if a["roundoff"] and not b["roundoff"]:
+            reasons.append(f"{measure}: error at {a['resolution']} is at round-off "
+                           f"({a['error']:.3g}) but at the finer {b['resolution']} it is not")
+    above = [r for r in rows if not r["roundoff"]]
+    if len(above) < 2 and not reasons:
+        return {"measure": measure, "kind": kind, "rows": rows, "least_squares_order": None,
+                "expected_order": expected_order, "verdict": "round-off", "pass": True,
+                "reasons": [f"{measure}: errors at round-off (<= {ROUNDOFF:g}) at "
+                            f"{len(rows) - len(above)} of {len(rows)} rungs: no order"]}
+    ls = least_squares_order([r["error"] for r in above], [r["spacing"] for r in above])
     if not plausible(ls):
         reasons.append(f"{measure}: least-squares order {ls:.3g} is NaN or outside "
                        f"[{ORDER_MIN}, {ORDER_MAX}]")
+    if expected_order is not None and not reasons and ls < expected_order - ORDER_SLACK:
+        reasons.append(f"{measure}: least-squares order {ls:.2f} is below the expected "
+                       f"{expected_order:g} - {ORDER_SLACK:g}")
+    if reasons:
+        verdict = "FAIL"
+    else:
+        verdict = "pass" if expected_order is not None else "measured"
     return {"measure": measure, "kind": kind, "rows": rows,
-            "least_squares_order": ls, "pass": not reasons, "reasons": reasons}
+            "least_squares_order": ls, "expected_order": expected_order, "verdict": verdict,
+            "pass": not reasons, "reasons": reasons}

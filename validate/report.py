@@ -18,6 +18,7 @@ import json
 import math
 import os
 import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +30,7 @@ import jinja2  # noqa: E402
 
 from . import fields, verdict  # noqa: E402
 
-DPI = 72
+DPI = 90
 INVARIANT_LABELS = {"mass": "mass", "energy": "total energy",
                     "enstrophy": "potential enstrophy", "angular_momentum": "|angular momentum|"}
 STATUS_COLOURS = {"PASS": "#1a7f37", "FAIL": "#cf222e", "ERROR": "#8250df", "NOREF": "#9a6700",
@@ -47,32 +48,60 @@ def _save(fig, path: Path) -> str:
 
 
 def headline_runs(runs: list[dict]) -> dict[str, dict]:
-    """Per case: the scored SPH run with the most particles (longest run first)."""
+    """Per case: the run its verdict judged (verdict.headline_run), as in the summary."""
     out = {}
-    for r in runs:
-        if r["method"] != "sph" or r.get("per_time") is None:
-            continue
-        best = out.get(r["case"])
-        if best is None or (r["n"], r["days"]) > (best["n"], best["days"]):
-            out[r["case"]] = r
+    for case in dict.fromkeys(r["case"] for r in runs):
+        head = verdict.headline_run([r for r in runs if r["case"] == case
+                                     and r.get("per_time") is not None])
+        if head is not None:
+            out[case] = head
     return out
 
 
-def _map_panel(ax, lon, lat, data, title, cmap, symmetric=False):
-    if symmetric:
-        m = float(np.nanmax(np.abs(data))) or 1.0
-        pc = ax.pcolormesh(lon, lat, data, cmap=cmap, vmin=-m, vmax=m, shading="auto",
-                           rasterized=True)
-    else:
-        pc = ax.pcolormesh(lon, lat, data, cmap=cmap, shading="auto", rasterized=True)
-    ax.set_title(title, fontsize=8)
-    ax.set_xticks([0, 90, 180, 270, 360])
-    ax.set_yticks([-90, -45, 0, 45, 90])
-    ax.tick_params(labelsize=6)
-    cb = plt.colorbar(pc, ax=ax, shrink=0.8, pad=0.02)
-    cb.ax.tick_params(labelsize=6)
+# Variants whose flow crosses the poles get polar views of the error: W2/W3
+# at alpha >= pi/3 carry the jet (or the solid-body flow's maximum) within
+# 30 degrees of, or over, the geographic poles, where a lon-lat map
+# stretches it out of sight.
+OVER_POLE_ALPHA = math.pi / 3 - 1e-9
+FONT = 9
+
+
+def _colorbar(fig, pc, ax, label):
+    cb = fig.colorbar(pc, ax=ax, shrink=0.85, pad=0.02)
+    cb.ax.tick_params(labelsize=FONT - 1)
     cb.formatter.set_powerlimits((-2, 3))
     cb.update_ticks()
+    cb.set_label(label, fontsize=FONT)
+
+
+def _limits(data, symmetric):
+    if not symmetric:
+        return {}
+    m = float(np.nanmax(np.abs(data))) or 1.0
+    return {"vmin": -m, "vmax": m}
+
+
+def _map_panel(fig, ax, lon, lat, data, title, units, cmap, symmetric=False):
+    pc = ax.pcolormesh(lon, lat, data, cmap=cmap, shading="auto", rasterized=True,
+                       **_limits(data, symmetric))
+    ax.set_title(title, fontsize=FONT)
+    ax.set_xticks(range(0, 361, 60))
+    ax.set_yticks(range(-90, 91, 30))
+    ax.set_xlabel("longitude [°E]", fontsize=FONT)
+    ax.set_ylabel("latitude [°N]", fontsize=FONT)
+    ax.tick_params(labelsize=FONT - 1)
+    _colorbar(fig, pc, ax, units)
+
+
+def _polar_panel(fig, ax, lon, lat, data, title, units, cmap, ccrs):
+    """An orthographic view of a hemisphere (cartopy), parallels every 30 degrees."""
+    pc = ax.pcolormesh(lon, lat, data, cmap=cmap, shading="auto", rasterized=True,
+                       transform=ccrs.PlateCarree(), **_limits(data, True))
+    ax.set_global()
+    ax.gridlines(xlocs=range(-180, 181, 60), ylocs=range(-60, 61, 30), linewidth=0.4,
+                 color="0.5")
+    ax.set_title(title, fontsize=FONT)
+    _colorbar(fig, pc, ax, units)
 
 
 def _log_ticks(ax):
@@ -82,30 +111,52 @@ def _log_ticks(ax):
         axis.set_minor_formatter(NullFormatter())
 
 
+def over_the_pole(r: dict) -> bool:
+    alpha = (r.get("variant_parameters") or {}).get("alpha")
+    return alpha is not None and abs(float(alpha)) >= OVER_POLE_ALPHA
+
+
+def _reference_name(r: dict) -> str:
+    if r.get("reference_kind") == "analytic":
+        return "the analytic solution"
+    return f"the stored {r.get('reference_kind') or ''} reference ({Path(r['reference']).name})"
+
+
 def map_figure(r: dict, out: Path) -> str | None:
-    """h (or h+hs) and its error against the reference at the scored day; zeta for GAL."""
+    """h (or h+hs) and its error against the reference at the scored day; zeta for GAL;
+    polar views of the error for the over-the-pole variants. r has resolved paths."""
     try:
         run, ref = fields.read(r["run_file"]), fields.read(r["reference"])
-    except Exception:  # noqa: BLE001 - a missing file leaves the figure out
+    except Exception:  # noqa: BLE001 - a missing file: the caller says so
         return None
     t = r["time_days"]
     i = int(np.argmin(np.abs(run.days - t)))
     j = int(np.argmin(np.abs(ref.days - t)))
     h = run.fields["h"][i] + (run.hs if run.hs is not None else 0.0)
     hr = ref.fields["h"][j] + (ref.hs if ref.hs is not None else 0.0)
-    name = "h+hs" if run.hs is not None else "h"
-    gal = r["case"] == "GAL" and run.has("zeta") and ref.has("zeta")
-    panels = [(h, f"{r['case']} {name} [m], {r['resolution']}, day {t:g}", "viridis", False),
-              (h - hr, f"{name} error vs {Path(r['reference']).stem} [m]", "RdBu_r", True)]
-    if gal:
+    name = "h+hs (free surface)" if run.hs is not None else "h (depth)"
+    who = f"{r['case']} {r['variant']}, {r['resolution']}, day {t:g}"
+    panels = [(h, f"{who}: {name}", "m", "viridis", False),
+              (h - hr, f"{name} minus {_reference_name(r)}", "m", "RdBu_r", True)]
+    if r["case"] == "GAL" and run.has("zeta") and ref.has("zeta"):
         z, zr = run.fields["zeta"][i], ref.fields["zeta"][j]
-        panels += [(z, f"vorticity [1/s], day {t:g}", "RdBu_r", True),
-                   (z - zr, "vorticity error [1/s]", "RdBu_r", True)]
-    rows = 2 if gal else 1
-    fig, axes = plt.subplots(rows, 2, figsize=(8, 2.1 * rows), squeeze=False,
-                             constrained_layout=True)
-    for ax, (data, title, cmap, sym) in zip(axes.flat, panels):
-        _map_panel(ax, run.lon, run.lat, data, title, cmap, sym)
+        panels += [(z, f"{who}: relative vorticity", "s⁻¹", "RdBu_r", True),
+                   (z - zr, "vorticity minus the reference", "s⁻¹", "RdBu_r", True)]
+    polar = over_the_pole(r)
+    rows = len(panels) // 2 + (1 if polar else 0)
+    fig = plt.figure(figsize=(11, 3.4 * rows), constrained_layout=True)
+    gs = fig.add_gridspec(rows, 2)
+    for k, (data, title, units, cmap, sym) in enumerate(panels):
+        ax = fig.add_subplot(gs[k // 2, k % 2])
+        _map_panel(fig, ax, run.lon, run.lat, data, title, units, cmap, sym)
+    if polar:
+        import cartopy.crs as ccrs
+        for col, lat0 in enumerate((90, -90)):
+            ax = fig.add_subplot(gs[rows - 1, col],
+                                 projection=ccrs.Orthographic(0, lat0))
+            _polar_panel(fig, ax, run.lon, run.lat, h - hr,
+                         f"error, {'north' if lat0 > 0 else 'south'} polar view (orthographic)",
+                         "m", "RdBu_r", ccrs)
     return _save(fig, out / f"map_{r['case']}.png")
 
 
@@ -115,7 +166,7 @@ def convergence_figure(conv: list[dict], out: Path) -> str | None:
     n = len(conv)
     cols = min(n, 3)
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.6 * rows), squeeze=False,
+    fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols, 3.3 * rows), squeeze=False,
                              constrained_layout=True)
     for ax, c in zip(axes.flat, conv):
         for m, style in (("l1_h", "o-"), ("l2_h", "s-"), ("linf_h", "^-")):
@@ -129,18 +180,18 @@ def convergence_figure(conv: list[dict], out: Path) -> str | None:
             if b["order"] is not None and a["error"] and b["error"]:
                 ax.annotate(f"{b['order']:.2f}", (math.sqrt(a["n"] * b["n"]),
                                                   math.sqrt(a["error"] * b["error"])),
-                            fontsize=6, color="0.3")
+                            fontsize=FONT - 1, color="0.3")
         ax.set_title(f"{c['case']} {c['variant']} ({c['method']}), day {c['time_days']:g}",
-                     fontsize=8)
+                     fontsize=FONT)
         _log_ticks(ax)
         ns = [row["n"] for row in c["tables"]["l2_h"]["rows"]]
         ax.set_xticks(ns)
         ax.set_xticklabels([str(x) for x in ns])
         ax.set_xlim(min(ns) / 1.25, max(ns) * 1.25)
-        ax.set_xlabel("particles N" if c["method"] == "sph" else "truncation T", fontsize=7)
-        ax.set_ylabel("normalised error", fontsize=7)
-        ax.tick_params(labelsize=6)
-        ax.legend(fontsize=6)
+        ax.set_xlabel("particles N" if c["method"] == "sph" else "truncation T", fontsize=FONT)
+        ax.set_ylabel("normalised error", fontsize=FONT)
+        ax.tick_params(labelsize=FONT - 1)
+        ax.legend(fontsize=FONT - 1)
         ax.grid(True, which="both", alpha=0.3)
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
@@ -181,7 +232,7 @@ def speed_figure(points: dict, out: Path) -> str | None:
     n = len(points)
     cols = min(n, 4)
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(2.6 * cols, 2.4 * rows), squeeze=False,
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.0 * rows), squeeze=False,
                              constrained_layout=True)
     styles = {"sph": ("o-", "C0"), "spectral": ("s--", "C3")}
     for ax, (case, p) in zip(axes.flat, points.items()):
@@ -190,13 +241,13 @@ def speed_figure(points: dict, out: Path) -> str | None:
             ax.loglog([x[0] for x in pts], [x[1] for x in pts], st, color=col, ms=3,
                       label=method)
             for x in pts:
-                ax.annotate(x[2], (x[0], x[1]), fontsize=5, color=col)
+                ax.annotate(x[2], (x[0], x[1]), fontsize=FONT - 2, color=col)
         _log_ticks(ax)
-        ax.set_title(f"{case} {p['variant']}, day {p['day']:g}", fontsize=8)
-        ax.set_xlabel("core-seconds", fontsize=7)
-        ax.set_ylabel("l2(h)", fontsize=7)
-        ax.tick_params(labelsize=6)
-        ax.legend(fontsize=6)
+        ax.set_title(f"{case} {p['variant']}, day {p['day']:g}", fontsize=FONT)
+        ax.set_xlabel("core-seconds", fontsize=FONT)
+        ax.set_ylabel("l2(h)", fontsize=FONT)
+        ax.tick_params(labelsize=FONT - 1)
+        ax.legend(fontsize=FONT - 1)
         ax.grid(True, which="both", alpha=0.3)
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
@@ -207,7 +258,7 @@ def conservation_figure(heads: dict[str, dict], out: Path) -> str | None:
     heads = {c: r for c, r in heads.items() if r.get("drift_series")}
     if not heads:
         return None
-    fig, axes = plt.subplots(1, 4, figsize=(11, 2.6), constrained_layout=True)
+    fig, axes = plt.subplots(1, 4, figsize=(12, 3.3), constrained_layout=True)
     for ax, inv in zip(axes, INVARIANT_LABELS):
         for k, (case, r) in enumerate(heads.items()):
             s = r["drift_series"]
@@ -215,11 +266,11 @@ def conservation_figure(heads: dict[str, dict], out: Path) -> str | None:
             d = np.abs(np.asarray([np.nan if x is None else x for x in s[inv]], float))
             ax.semilogy(t[1:], np.maximum(d[1:], 1e-17), lw=1, color=f"C{k}",
                         label=f"{case} {r['resolution']}")
-        ax.set_title(f"|drift| of {INVARIANT_LABELS[inv]}", fontsize=8)
-        ax.set_xlabel("day", fontsize=7)
-        ax.tick_params(labelsize=6)
+        ax.set_title(f"|drift| of {INVARIANT_LABELS[inv]}", fontsize=FONT)
+        ax.set_xlabel("day", fontsize=FONT)
+        ax.tick_params(labelsize=FONT - 1)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=6)
+    axes[0].legend(fontsize=FONT - 1)
     return _save(fig, out / "conservation.png")
 
 
@@ -276,16 +327,51 @@ def threshold_text(r: dict) -> str:
     return f"n/a ({r.get('thresholds_note') or 'not scored'})"
 
 
+SECTIONS = (("summary", "Summary"), ("runs", "Runs"), ("maps", "Fields and errors"),
+            ("convergence", "Convergence"), ("speed", "Speed against error"),
+            ("conservation", "Conservation"), ("provenance", "Provenance"), ("files", "Files"))
+
+
+def convergence_text(t: dict) -> str:
+    """The verdict of a convergence table in words (convergence.py)."""
+    exp = t.get("expected_order")
+    # a metrics.json from before the verdicts were recorded: FAIL or not judged
+    v = t.get("verdict") or ("FAIL" if not t["pass"] else "pass" if exp is not None
+                             else "measured")
+    ls = t["tables"]["l2_h"]["least_squares_order"]
+    if v == "round-off":
+        return "round-off: the errors are at machine precision, no order is computed"
+    if v == "FAIL":
+        return "FAIL: " + "; ".join(t["reasons"])
+    if v == "pass":
+        return f"pass: l2(h) order {_e(ls, '{:.2f}')}, expected {exp:g} (catalog)"
+    return (f"measured: l2(h) order {_e(ls, '{:.2f}')}; no expected order in the catalog, "
+            f"so not judged")
+
+
+def headline_text(s: dict) -> str:
+    h = s.get("headline")
+    if not h or h.get("l2_h") is None:
+        return "–"
+    th = h.get("thresholds") or {}
+    limit = f" vs limit {th['l2_h']:g}" if "l2_h" in th else ""
+    which = "judged" if h.get("judged") else "most particles; no threshold applies"
+    return (f"{h['l2_h']:.3e}{limit} ({h['variant']}, {h['resolution']}, day "
+            f"{h['time_days']:g}; {which})")
+
+
 MD = """# sphsw campaign {{ c.id }}
 
 Tier **{{ c.tier }}**: {{ c.description }}.
-Generated by `python3 -m validate campaign` from `metrics.json` (one row per run; also
-`metrics.csv`) and the run files. Overall: **{{ overall }}**
+Generated by `python3 -m validate campaign` from [metrics.json](metrics.json) (one row per run; also
+[metrics.csv](metrics.csv)) and the run files. Overall: **{{ overall }}**
 ({% for k, v in counts.items() %}{{ v }} {{ k }}{% if not loop.last %}, {% endif %}{% endfor %} runs).
 {% if reused %}{{ reused }} of {{ runs|length }} runs were reused from an earlier campaign (their wall seconds are as measured then; the runs' own wall seconds sum to {{ "%.0f"|format(run_wall) }} s).
-{% endif %}{% for n in c.notes %}
+{% endif %}{% for n in c.notes + report_notes %}
 *Note:* {{ n }}.
 {% endfor %}
+
+Contents: {% for id, title in sections %}[{{ title }}](#{{ title|lower|replace(" ", "-") }}){% if not loop.last %} · {% endif %}{% endfor %}
 
 Statuses: PASS valid and within the catalog's thresholds where they apply;
 FAIL scored and invalid or over a threshold; ERROR failed to run or to score;
@@ -294,39 +380,46 @@ NOREF ran but no reference covers its days; XFAIL/XPASS an expected failure
 
 ## Summary
 
+The headline is the run the case's verdict judged (the catalog's thresholds applied to it).
+
 | case | status | runs | wall s | core s | headline l2(h) | reasons / notes |
 |---|---|---:|---:|---:|---|---|
 {% for s in cases -%}
-| {{ s.case }} | **{{ s.status }}** | {{ s.runs }} | {{ "%.1f"|format(s.wall_seconds) }} | {{ "%.1f"|format(s.core_seconds) }} | {% if s.headline and s.headline.l2_h is not none %}{{ "%.3e"|format(s.headline.l2_h) }} ({{ s.headline.resolution }}, day {{ "%g"|format(s.headline.time_days) }}){% else %}–{% endif %} | {{ (s.reasons + s.convergence_failures)|join("; ") }} |
+| {{ s.case }} | **{{ s.status }}** | {{ s.runs }} | {{ "%.1f"|format(s.wall_seconds) }} | {{ "%.1f"|format(s.core_seconds) }} | {{ headline(s) }} | {{ (s.reasons + s.convergence_failures)|join("; ") }} |
 {% endfor %}
 
 ## Runs
 
-| case | variant | method | res. | day | l1(h) | l2(h) | linf(h) | l2(wind) | l2(zeta) | energy drift | core s | steps | status | thresholds |
-|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|
+| case | variant | method | res. | day | l1(h) | l2(h) | linf(h) | l2(wind) | l2(zeta) | energy drift | core s | steps | status | thresholds | files |
+|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|
 {% for r in runs -%}
-| {{ r.case }} | {{ r.variant }} | {{ r.method }} | {{ r.resolution }} | {{ "%g"|format(r.time_days if r.time_days is not none else r.days) }} | {{ e(r.l1_h) }} | {{ e(r.l2_h) }} | {{ e(r.linf_h) }} | {{ e(r.l2_wind) }} | {{ e(r.l2_zeta) }} | {{ e(r.energy_drift, "{:.2e}") }} | {{ e(r.core_seconds, "{:.1f}") }} | {{ r.steps if r.steps is not none else "–" }} | {{ r.status }} | {{ th(r) }} |
+| {{ r.case }} | {{ r.variant }} | {{ r.method }} | {{ r.resolution }} | {{ "%g"|format(r.time_days if r.time_days is not none else r.days) }} | {{ e(r.l1_h) }} | {{ e(r.l2_h) }} | {{ e(r.linf_h) }} | {{ e(r.l2_wind) }} | {{ e(r.l2_zeta) }} | {{ e(r.energy_drift, "{:.2e}") }} | {{ e(r.core_seconds, "{:.1f}") }} | {{ r.steps if r.steps is not none else "–" }} | {{ r.status }} | {{ th(r) }} | {% for name, href in links(r) %}[{{ name }}]({{ href }}){% if not loop.last %} {% endif %}{% endfor %} |
 {% endfor %}
-{% if maps %}
-## Fields and errors
+Run files, logs and references are linked relative to this folder (in the repository: `reports/<id>/` next to `runs/`).
 
-The SPH run with the most particles of each case, at its scored day: the
-height (h, or h+hs with topography) and its difference from the reference
-(analytic, or the stored spectral run){% if "GAL" in maps %}; for GAL also the relative vorticity and its error{% endif %}.
+## Fields and errors
+{% if maps %}
+The run each case's verdict judged, at its scored day: the height (h, or
+h+hs with topography) and its difference from the reference (analytic, or
+the stored spectral run){% if "GAL" in maps %}; for GAL also the relative vorticity and its error{% endif %}; polar views of the error for variants whose flow crosses the poles.
 {% for case, f in maps.items() %}
 ### {{ case }}
 
 ![{{ case }} maps]({{ f }})
-{% endfor %}{% endif %}
+{% endfor %}{% else %}
+No map: no scored run.
+{% endif %}
 ## Convergence
 {% if conv %}
 Normalised errors against the particle count (spacing ~ N^-1/2) or the
 truncation; order between neighbours and least-squares order, at the last
-day every rung reached.
+day every rung reached. The verdict is on l2(h) against the case's expected
+order (catalog `[thresholds] order`); "round-off" when the errors are at
+machine precision.
 
 ![convergence]({{ figs.convergence }})
 {% for t in conv %}
-**{{ t.case }} {{ t.variant }}, {{ t.method }}, day {{ "%g"|format(t.time_days) }}** — {{ "pass" if t.pass else "FAIL: " ~ t.reasons|join("; ") }}
+**{{ t.case }} {{ t.variant }}, {{ t.method }}, day {{ "%g"|format(t.time_days) }}** — {{ conv_text(t) }}
 
 | resolution | l1(h) | order | l2(h) | order | linf(h) | order | l2(wind) | order |
 |---|---:|---:|---:|---:|---:|---:|---:|---:|
@@ -352,7 +445,7 @@ No scored runs.
 ## Conservation
 {% if figs.conservation %}
 Normalised drift |I(t) - I(0)| / I(0) of the invariants from the solver's
-diagnostics, for the SPH run with the most particles of each case. Mass is
+diagnostics, for the run each case's verdict judged. Mass is
 exact (constant particle masses): its drift is round-off or zero (zero
 is drawn at 1e-17); topography (W5,
 LSB) exerts a torque on the angular momentum.
@@ -374,72 +467,111 @@ No diagnostics.
 {% for k, v in prov -%}
 | {{ k }} | {{ v|replace("|", "\\\\|") }} |
 {% endfor %}
+
+## Files
+
+[metrics.json](metrics.json) (every figure of this report) · [metrics.csv](metrics.csv) (one row per run) · [index.html](index.html)
 """
 
 HTML = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <title>sphsw campaign {{ c.id }}</title>
 <style>
-body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #1f2328; }
-table { border-collapse: collapse; font-size: 12px; margin: 0.5em 0 1.5em; }
-th, td { border: 1px solid #d0d7de; padding: 2px 6px; text-align: right; }
-th { background: #f6f8fa; }
+body { font-family: system-ui, sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em; color: #1f2328; font-size: 15px; }
+.scroll { overflow-x: auto; margin: 0.5em 0 1.5em; }
+table { border-collapse: collapse; font-size: 13px; }
+th, td { border: 1px solid #d0d7de; padding: 2px 6px; text-align: right; white-space: nowrap; }
+td.wrap { white-space: normal; min-width: 20em; }
+th { background: #f6f8fa; position: sticky; top: 0; }
+table.sortable th { cursor: pointer; }
+table.sortable th:hover { background: #eaeef2; }
 td.l, th.l { text-align: left; }
 img { max-width: 100%; }
 .st { font-weight: bold; }
 code { background: #f6f8fa; padding: 0 3px; }
+nav { background: #f6f8fa; padding: 0.4em 1em; border-radius: 6px; }
+nav a { margin-right: 1em; }
 </style></head><body>
 <h1>sphsw campaign {{ c.id }}</h1>
 <p>Tier <b>{{ c.tier }}</b>: {{ c.description }}. Generated by <code>python3 -m validate campaign</code>
-from <code>metrics.json</code> (one row per run; also <code>metrics.csv</code>) and the run files.
+from <a href="metrics.json">metrics.json</a> (one row per run; also <a href="metrics.csv">metrics.csv</a>) and the run files.
 Overall: <b style="color: {{ colour(overall) }}">{{ overall }}</b>
 ({% for k, v in counts.items() %}{{ v }} {{ k }}{% if not loop.last %}, {% endif %}{% endfor %} runs).
 {% if reused %}{{ reused }} of {{ runs|length }} runs were reused from an earlier campaign (their wall seconds are as measured then; the runs' own wall seconds sum to {{ "%.0f"|format(run_wall) }} s).{% endif %}</p>
-{% for n in c.notes %}<p><i>Note:</i> {{ n }}.</p>{% endfor %}
+{% for n in c.notes + report_notes %}<p><i>Note:</i> {{ n }}.</p>{% endfor %}
+<nav>Contents: {% for id, title in sections %}<a href="#{{ id }}">{{ title }}</a>{% endfor %}</nav>
 <p>Statuses: PASS valid and within the catalog's thresholds where they apply; FAIL scored and invalid or
 over a threshold; ERROR failed to run or to score; NOREF ran but no reference covers its days;
-XFAIL/XPASS an expected failure (catalog) that failed/passed; SKIP the case is unavailable.</p>
-<h2>Summary</h2>
-<table><tr><th class="l">case</th><th class="l">status</th><th>runs</th><th>wall s</th><th>core s</th><th class="l">headline l2(h)</th><th class="l">reasons / notes</th></tr>
+XFAIL/XPASS an expected failure (catalog) that failed/passed; SKIP the case is unavailable.
+Click a column's heading to sort a table.</p>
+<h2 id="summary">Summary</h2>
+<p>The headline is the run the case's verdict judged (the catalog's thresholds applied to it).</p>
+<div class="scroll"><table class="sortable"><thead><tr><th class="l">case</th><th class="l">status</th><th>runs</th><th>wall s</th><th>core s</th><th class="l">headline l2(h)</th><th class="l">reasons / notes</th></tr></thead><tbody>
 {% for s in cases %}<tr><td class="l">{{ s.case }}</td><td class="l st" style="color: {{ colour(s.status) }}">{{ s.status }}</td><td>{{ s.runs }}</td><td>{{ "%.1f"|format(s.wall_seconds) }}</td><td>{{ "%.1f"|format(s.core_seconds) }}</td>
-<td class="l">{% if s.headline and s.headline.l2_h is not none %}{{ "%.3e"|format(s.headline.l2_h) }} ({{ s.headline.resolution }}, day {{ "%g"|format(s.headline.time_days) }}){% else %}–{% endif %}</td>
-<td class="l">{{ (s.reasons + s.convergence_failures)|join("; ") }}</td></tr>
-{% endfor %}</table>
-<h2>Runs</h2>
-<table><tr><th class="l">case</th><th class="l">variant</th><th class="l">method</th><th class="l">res.</th><th>day</th><th>l1(h)</th><th>l2(h)</th><th>linf(h)</th><th>l2(wind)</th><th>l2(zeta)</th><th>energy drift</th><th>core s</th><th>steps</th><th class="l">status</th><th class="l">thresholds</th></tr>
-{% for r in runs %}<tr><td class="l">{{ r.case }}</td><td class="l">{{ r.variant }}</td><td class="l">{{ r.method }}</td><td class="l">{{ r.resolution }}</td><td>{{ "%g"|format(r.time_days if r.time_days is not none else r.days) }}</td>
+<td class="l">{{ headline(s) }}</td>
+<td class="l wrap">{{ (s.reasons + s.convergence_failures)|join("; ") }}</td></tr>
+{% endfor %}</tbody></table></div>
+<h2 id="runs">Runs</h2>
+<div class="scroll"><table class="sortable"><thead><tr><th class="l">case</th><th class="l">variant</th><th class="l">method</th><th class="l">res.</th><th>day</th><th>l1(h)</th><th>l2(h)</th><th>linf(h)</th><th>l2(wind)</th><th>l2(zeta)</th><th>energy drift</th><th>core s</th><th>steps</th><th class="l">status</th><th class="l">thresholds</th><th class="l">files</th></tr></thead><tbody>
+{% for r in runs %}<tr><td class="l">{{ r.case }}</td><td class="l">{{ r.variant }}</td><td class="l">{{ r.method }}</td><td class="l" data-v="{{ r.n }}">{{ r.resolution }}</td><td>{{ "%g"|format(r.time_days if r.time_days is not none else r.days) }}</td>
 <td>{{ e(r.l1_h) }}</td><td>{{ e(r.l2_h) }}</td><td>{{ e(r.linf_h) }}</td><td>{{ e(r.l2_wind) }}</td><td>{{ e(r.l2_zeta) }}</td><td>{{ e(r.energy_drift, "{:.2e}") }}</td><td>{{ e(r.core_seconds, "{:.1f}") }}</td><td>{{ r.steps if r.steps is not none else "–" }}</td>
-<td class="l st" style="color: {{ colour(r.status) }}">{{ r.status }}</td><td class="l">{{ th(r) }}</td></tr>
-{% endfor %}</table>
-{% if maps %}<h2>Fields and errors</h2>
-<p>The SPH run with the most particles of each case, at its scored day: the height (h, or h+hs with
-topography) and its difference from the reference{% if "GAL" in maps %}; for GAL also the relative vorticity and its error{% endif %}.</p>
+<td class="l st" style="color: {{ colour(r.status) }}">{{ r.status }}</td><td class="l">{{ th(r) }}</td><td class="l">{% for name, href in links(r) %}<a href="{{ href }}">{{ name }}</a> {% endfor %}</td></tr>
+{% endfor %}</tbody></table></div>
+<p>Run files, logs and references are linked relative to this folder (in the repository: <code>reports/&lt;id&gt;/</code> next to <code>runs/</code>).</p>
+<h2 id="maps">Fields and errors</h2>
+{% if maps %}<p>The run each case's verdict judged, at its scored day: the height (h, or h+hs with
+topography) and its difference from the reference{% if "GAL" in maps %}; for GAL also the relative vorticity and its error{% endif %};
+polar views of the error for variants whose flow crosses the poles.</p>
 {% for case, f in maps.items() %}<h3>{{ case }}</h3><img alt="{{ case }} maps" src="{{ img(f) }}">
-{% endfor %}{% endif %}
-<h2>Convergence</h2>
+{% endfor %}{% else %}<p>No map: no scored run.</p>{% endif %}
+<h2 id="convergence">Convergence</h2>
 {% if conv %}<p>Normalised errors against the particle count (spacing ~ N<sup>-1/2</sup>) or the truncation;
-order between neighbours and least-squares order, at the last day every rung reached.</p>
+order between neighbours and least-squares order, at the last day every rung reached. The verdict is on
+l2(h) against the case's expected order (catalog <code>[thresholds] order</code>); "round-off" when the
+errors are at machine precision.</p>
 <img alt="convergence" src="{{ img(figs.convergence) }}">
-{% for t in conv %}<p><b>{{ t.case }} {{ t.variant }}, {{ t.method }}, day {{ "%g"|format(t.time_days) }}</b> — {{ "pass" if t.pass else "FAIL: " ~ t.reasons|join("; ") }}</p>
-<table><tr><th class="l">resolution</th>{% for m in ["l1_h", "l2_h", "linf_h", "l2_wind"] %}<th>{{ m }}</th><th>order</th>{% endfor %}</tr>
+{% for t in conv %}<p><b>{{ t.case }} {{ t.variant }}, {{ t.method }}, day {{ "%g"|format(t.time_days) }}</b> — {{ conv_text(t) }}</p>
+<div class="scroll"><table><thead><tr><th class="l">resolution</th>{% for m in ["l1_h", "l2_h", "linf_h", "l2_wind"] %}<th>{{ m }}</th><th>order</th>{% endfor %}</tr></thead><tbody>
 {% for i in range(t.tables.l2_h.rows|length) %}<tr><td class="l">{{ t.tables.l2_h.rows[i].resolution }}</td>{% for m in ["l1_h", "l2_h", "linf_h", "l2_wind"] %}<td>{{ e(t.tables[m].rows[i].error) }}</td><td>{{ e(t.tables[m].rows[i].order, "{:.2f}") }}</td>{% endfor %}</tr>
-{% endfor %}<tr><td class="l">least squares</td>{% for m in ["l1_h", "l2_h", "linf_h", "l2_wind"] %}<td></td><td>{{ e(t.tables[m].least_squares_order, "{:.2f}") }}</td>{% endfor %}</tr></table>
+{% endfor %}<tr><td class="l">least squares</td>{% for m in ["l1_h", "l2_h", "linf_h", "l2_wind"] %}<td></td><td>{{ e(t.tables[m].least_squares_order, "{:.2f}") }}</td>{% endfor %}</tr></tbody></table></div>
 {% endfor %}{% else %}<p>No case has two or more resolutions in this tier (the standard tier has ladders).</p>{% endif %}
-<h2>Speed against error</h2>
+<h2 id="speed">Speed against error</h2>
 {% if figs.speed %}<p>l2(h) against the core-seconds spent to reach the plotted day (the run's core-seconds scaled
 by day / run length), one curve per method: SPH (sphsw) and, where built, the spectral transform model
 (sphsw-spectral) at low truncations, scored against the same reference.</p>
 <img alt="speed against error" src="{{ img(figs.speed) }}">{% else %}<p>No scored runs.</p>{% endif %}
-<h2>Conservation</h2>
-{% if figs.conservation %}<p>Normalised drift |I(t) - I(0)| / I(0) of the invariants from the solver's diagnostics, for the SPH
-run with the most particles of each case. Mass is exact (constant particle masses): its drift is
+<h2 id="conservation">Conservation</h2>
+{% if figs.conservation %}<p>Normalised drift |I(t) - I(0)| / I(0) of the invariants from the solver's diagnostics, for the
+run each case's verdict judged. Mass is exact (constant particle masses): its drift is
 round-off or zero (zero is drawn at 1e-17); topography (W5, LSB) exerts a torque on the angular momentum.</p>
 <img alt="conservation" src="{{ img(figs.conservation) }}">
-<table><tr><th class="l">case</th><th class="l">res.</th><th>mass</th><th>energy</th><th>potential enstrophy</th><th>angular momentum</th></tr>
+<div class="scroll"><table class="sortable"><thead><tr><th class="l">case</th><th class="l">res.</th><th>mass</th><th>energy</th><th>potential enstrophy</th><th>angular momentum</th></tr></thead><tbody>
 {% for case, r in heads.items() %}<tr><td class="l">{{ case }}</td><td class="l">{{ r.resolution }}</td><td>{{ e(r.mass_drift, "{:.2e}") }}</td><td>{{ e(r.energy_drift, "{:.2e}") }}</td><td>{{ e(r.enstrophy_drift, "{:.2e}") }}</td><td>{{ e(r.angular_momentum_drift, "{:.2e}") }}</td></tr>
-{% endfor %}</table>{% else %}<p>No diagnostics.</p>{% endif %}
-<h2>Provenance</h2>
-<table>{% for k, v in prov %}<tr><th class="l">{{ k }}</th><td class="l">{{ v }}</td></tr>{% endfor %}</table>
+{% endfor %}</tbody></table></div>{% else %}<p>No diagnostics.</p>{% endif %}
+<h2 id="provenance">Provenance</h2>
+<div class="scroll"><table>{% for k, v in prov %}<tr><th class="l">{{ k }}</th><td class="l wrap">{{ v }}</td></tr>{% endfor %}</table></div>
+<h2 id="files">Files</h2>
+<p><a href="metrics.json">metrics.json</a> (every figure of this report) · <a href="metrics.csv">metrics.csv</a> (one row per run) · <a href="index.md">index.md</a></p>
+<script>
+// Sort a table by the clicked column: numbers (the cell's data-v, else its text) before words.
+document.querySelectorAll("table.sortable th").forEach(function (th, col) {
+  th.title = "sort";
+  th.addEventListener("click", function () {
+    var body = th.closest("table").tBodies[0], up = th.dataset.up !== "1";
+    th.dataset.up = up ? "1" : "0";
+    var key = function (tr) {
+      var c = tr.cells[col], s = c.dataset.v !== undefined ? c.dataset.v : c.textContent.trim();
+      var x = parseFloat(s);
+      return isNaN(x) ? [1, s] : [0, x];
+    };
+    Array.from(body.rows).sort(function (a, b) {
+      var x = key(a), y = key(b);
+      var d = x[0] - y[0] || (x[1] < y[1] ? -1 : x[1] > y[1] ? 1 : 0);
+      return up ? d : -d;
+    }).forEach(function (tr) { body.appendChild(tr); });
+  });
+});
+</script>
 </body></html>
 """
 
@@ -447,28 +579,48 @@ round-off or zero (zero is drawn at 1e-17); topography (W5, LSB) exerts a torque
 def complete_rows(runs: list[dict]) -> list[dict]:
     """Rows with every key the report reads (None where a run was not scored: an ERROR
     row of an older metrics.json has only its identity, status and reasons)."""
-    keys = (*verdict.SCORED_KEYS, "thresholds", "thresholds_note", "reasons", "notes")
+    keys = (*verdict.SCORED_KEYS, "thresholds", "thresholds_note", "reasons", "notes",
+            "run_file", "run_log", "variant_parameters", "reference_kind")
     out = []
     for r in runs:
         r = dict(r)
         for k in keys:
             r.setdefault(k, [] if k in ("reasons", "notes") else None)
+        if r["run_log"] is None and r.get("run_folder"):
+            r["run_log"] = str(Path(r["run_folder"]) / "run.log")
         out.append(r)
     return out
 
 
-def write(report_dir: Path, m: dict) -> None:
+def write(report_dir: Path, m: dict, base: Path | None = None) -> list[str]:
+    """Draw the report into report_dir from m (its paths relative to `base`, the folder
+    the report will be in; default report_dir). Returns the notes on what could not be
+    drawn (also shown in the report)."""
+    from . import metrics_paths
     report_dir = Path(report_dir)
+    base = Path(base) if base is not None else report_dir
     report_dir.mkdir(parents=True, exist_ok=True)
-    runs = complete_rows(m["runs"])
-    heads = headline_runs(runs)
-    maps = {}
+    runs = complete_rows(m["runs"])                       # paths as written (relative)
+    resolved = complete_rows(metrics_paths.resolve({**m, "runs": runs}, base)["runs"])
+    heads = headline_runs(resolved)
+    maps, report_notes = {}, []
     for case, r in heads.items():
         f = map_figure(r, report_dir)
+        if f is None:
+            old = base / f"map_{case}.png"
+            missing = [x for x in (r["run_file"], r["reference"]) if not x or not Path(x).exists()]
+            where = ", ".join(str(x) for x in missing) or "the files could not be read"
+            if old.is_file() and old.resolve() != (report_dir / old.name).resolve():
+                shutil.copy2(old, report_dir / old.name)
+                f = old.name
+                report_notes.append(f"map of {case} kept from the earlier report: not redrawn, "
+                                    f"{where} not found")
+            else:
+                report_notes.append(f"no map of {case}: {where} not found")
         if f:
             maps[case] = f
     figs = {"convergence": convergence_figure(m["convergence"], report_dir),
-            "speed": speed_figure(speed_points(runs), report_dir),
+            "speed": speed_figure(speed_points(resolved), report_dir),
             "conservation": conservation_figure(heads, report_dir)}
     # The verdict as metrics.json has it (verdict.py; worked out there for a
     # metrics.json written before it was recorded).
@@ -479,12 +631,22 @@ def write(report_dir: Path, m: dict) -> None:
         data = (report_dir / name).read_bytes()
         return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
 
+    def links(r):
+        """Links to the files of a run that exist (a crashed run has a log, no run.nc)."""
+        out = []
+        for name, key in (("run.nc", "run_file"), ("log", "run_log"), ("reference", "reference")):
+            f = metrics_paths.resolve_path(r.get(key), base)
+            if f is not None and f.exists():
+                out.append((name, Path(os.path.relpath(f, base.resolve())).as_posix()))
+        return out
+
     env = jinja2.Environment(autoescape=False, trim_blocks=False, lstrip_blocks=False,
                              undefined=jinja2.StrictUndefined)
     ctx = dict(c=m["campaign"], cases=m["cases"], runs=runs, conv=m["convergence"],
                heads=heads, maps=maps, figs=figs, counts=counts, overall=overall,
-               prov=provenance(m), e=_e,
-               reused=sum(1 for r in runs if r.get("reused")),
+               prov=provenance(m), e=_e, sections=SECTIONS, report_notes=report_notes,
+               reused=sum(1 for r in runs if r.get("reused")), links=links,
+               headline=headline_text, conv_text=convergence_text,
                run_wall=sum(r.get("wall_seconds_measured") or 0.0 for r in runs), th=threshold_text,
                colour=lambda s: STATUS_COLOURS.get(s, "#1f2328"), img=img)
     md = env.from_string(MD).render(**ctx)
@@ -494,6 +656,7 @@ def write(report_dir: Path, m: dict) -> None:
         tmp = report_dir / (name + ".partial")
         tmp.write_text(text)
         os.replace(tmp, report_dir / name)
+    return report_notes
 
 
 GENERATED = ("index.md", "index.html")
@@ -510,19 +673,26 @@ def main(a) -> int:
     if not isinstance(m, dict) or "campaign" not in m or "runs" not in m:
         raise ValidationError(f"{path}: not a campaign's metrics.json (no 'campaign' and 'runs')")
     folder = path.resolve().parent
+    notes = []
 
     def fill(tmp: Path) -> None:
         # Everything of the folder but what the report draws is kept.
         for f in folder.iterdir():
             if f.is_file() and f.name not in GENERATED and f.suffix != ".png":
                 shutil.copy2(f, tmp / f.name)
-        write(tmp, m)
+        notes.extend(write(tmp, m, base=folder))
 
     report_folder.write_whole(folder, fill)
+    for n in notes:
+        print(f"validate report: {n}", file=sys.stderr)
     print(folder / "index.html")
     return 0
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("report", help="redraw a campaign report from its metrics.json")
+    p = sub.add_parser("report", help="redraw a campaign report from its metrics.json",
+                       description="Redraw index.md/html and the figures of a report folder "
+                                   "from its metrics.json and the run files it names (relative "
+                                   "to the folder). A map whose run file is not found is kept "
+                                   "from the folder if it has one, and said so on stderr.")
     p.add_argument("metrics", metavar="METRICS.json")

@@ -32,15 +32,19 @@ def convergence_tables(rows: list[dict]) -> list[dict]:
         if not common:
             continue
         day = max(common)
+        expected = rs[0].get("expected_order")
         t = {"case": case, "variant": variant, "method": method, "time_days": day,
-             "tables": {}, "pass": True, "reasons": []}
+             "expected_order": expected, "tables": {}, "pass": True, "reasons": []}
         for m in ("l1_h", "l2_h", "linf_h", "l2_wind"):
             entries = []
             for r in rs:
                 p = next(p for p in r["per_time"] if round(p["time_days"], 6) == day)
                 entries.append((r["resolution"], math.nan if p[m] is None else p[m]))
-            tab = score.jsonable(convergence.table(entries, m))
+            # the verdict is on l2(h); the other norms are shown against the same order
+            tab = score.jsonable(convergence.table(entries, m, expected))
             t["tables"][m] = tab
+            if m == "l2_h":
+                t["verdict"] = tab["verdict"]
             if m == "l2_h" and not tab["pass"]:
                 t["pass"] = False
                 t["reasons"] += tab["reasons"]

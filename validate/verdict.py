@@ -46,6 +46,7 @@ def thresholds_for(r: Run) -> tuple[dict, str | None]:
     """(limits applicable to this run, why not applicable or None)."""
     th = dict(r.catalog.get("thresholds", {}))
     th.pop("expected_failure", None)
+    th.pop("order", None)          # the expected convergence order (tables.py), not a limit
     at_n = th.pop("particles", None)
     if not th:
         return {}, "no thresholds in the catalog"
@@ -74,6 +75,9 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
            **{k: None for k in SCORED_KEYS}}
     xfail = expected_failure(r)
     row["expected_failure"] = xfail
+    row["run_log"] = str(r.folder / "run.log")
+    order = r.catalog.get("thresholds", {}).get("order")
+    row["expected_order"] = float(order) if order is not None and r.method == "sph" else None
     if rec.get("exit_status") == EXIT_UNSTABLE and r.method == "sph":
         row.update(status="FAIL", verdict="FAIL")
         row["reasons"].append(f"unstable: {rec.get('error', 'exit status 3')}")
@@ -148,6 +152,17 @@ def finish_status(row: dict, xfail: str | None) -> dict:
     return row
 
 
+def headline_run(rs: list[dict]) -> dict | None:
+    """The run a case's verdict judged: an SPH run the catalog's thresholds applied to
+    (one that missed them first), else the scored SPH run with the most particles
+    (longest first). The summary's headline and the report's maps are this run."""
+    sph = [r for r in rs if r["method"] == "sph" and r.get("l2_h") is not None]
+    judged = [r for r in sph if r.get("thresholds")]
+    pool = judged or sph
+    return max(pool, key=lambda r: (bool(r.get("thresholds_missed")), r["n"], r["days"]),
+               default=None)
+
+
 def case_summary(rows: list[dict], conv: list[dict], skipped: list[dict]) -> list[dict]:
     out = []
     order = []
@@ -171,16 +186,17 @@ def case_summary(rows: list[dict], conv: list[dict], skipped: list[dict]) -> lis
             status = "PASS"
         else:
             status = "NOREF"
-        sph = [r for r in rs if r["method"] == "sph" and r.get("l2_h") is not None]
-        head = max(sph, key=lambda r: (r["n"], r["days"]), default=None)
+        head = headline_run(rs)
         out.append({
             "case": cid, "status": status, "runs": len(rs), "counts": counts,
             "wall_seconds": sum(r.get("wall_seconds_measured") or 0.0 for r in rs),
             "core_seconds": sum(r.get("core_seconds") or 0.0 for r in rs),
             "headline": None if head is None else {
                 "resolution": head["resolution"], "variant": head["variant"],
-                "time_days": head["time_days"], "l2_h": head["l2_h"],
-                "energy_drift": head.get("energy_drift")},
+                "days": head["days"], "time_days": head["time_days"], "l2_h": head["l2_h"],
+                "energy_drift": head.get("energy_drift"),
+                "judged": bool(head.get("thresholds")),
+                "thresholds": head.get("thresholds") or {}},
             "convergence_failures": [x for c in conv_fail for x in c["reasons"]],
             "reasons": sorted({x for r in rs for x in r["reasons"]}
                               | {x for r in rs if r["status"] == "NOREF" for x in r["notes"]}),

@@ -131,11 +131,13 @@ def _recompute(run_path, ref_path, day):
 
 def test_metrics_norms_agree_with_independent_recomputation(smoke):
     tmp, _, _ = smoke
-    m = json.loads((tmp / "reports" / "test" / "metrics.json").read_text())
+    rep = tmp / "reports" / "test"
+    m = json.loads((rep / "metrics.json").read_text())
     checked = 0
     for r in m["runs"]:
         for p in r["per_time"]:
-            want = _recompute(r["run_file"], r["reference"], p["time_days"])
+            # paths in metrics.json are relative to its folder (docs/file_contract.md)
+            want = _recompute(rep / r["run_file"], rep / r["reference"], p["time_days"])
             for k, v in want.items():
                 assert p[k] == pytest.approx(v, rel=1e-10, abs=0), (r["case"], k)
                 checked += 1

@@ -73,3 +73,28 @@ def test_bad_ladders_are_errors():
         convergence.table([("N2562", 1.0), ("T42", 0.1)])
     with pytest.raises(ValidationError, match="repeated"):
         convergence.table([("N2562", 1.0), ("N2562", 0.1)])
+
+
+def test_roundoff_is_said_not_turned_into_an_order():
+    """Issue 14: the spectral model on W2 is exact to rounding (7e-15): the verdict is
+    'round-off', with no order computed from rounding noise."""
+    t = convergence.table(zip(("T42", "T63", "T85"), (7.1e-15, 3.2e-15, 9.0e-15)), "l2_h")
+    assert t["verdict"] == "round-off" and t["pass"] and t["least_squares_order"] is None
+    assert all(r["order"] is None for r in t["rows"])
+    # a coarse rung above round-off and finer ones at it: no order either
+    t = convergence.table(zip(("T21", "T42", "T85"), (3e-9, 7e-15, 4e-15)), "l2_h")
+    assert t["verdict"] == "round-off" and t["pass"]
+
+
+@pytest.mark.parametrize("errors, expected, verdict", [
+    ((1.61e-3, 3.87e-4, 9.65e-5), 2.0, "pass"),      # W2, docs/solver.md: order 2.03
+    ((1.00e-2, 6.56e-3, 5.90e-3), 2.0, "FAIL"),      # W3 pi/3 saturating: order 0.38
+    ((1.0e-2, 1.0e-2 * 0.5, 1.0e-2 * 0.25), 2.0, "FAIL"),   # first order
+    ((1.00e-2, 6.56e-3, 5.90e-3), None, "measured"),
+    ((6.0e-3, 6.2e-3, 6.3e-3), None, "measured"),     # -0.06: shown, not called a pass
+])
+def test_expected_order_from_the_catalog(errors, expected, verdict):
+    t = convergence.table(zip(("N2562", "N10242", "N40962"), errors), "l2_h", expected)
+    assert t["verdict"] == verdict, t
+    assert t["pass"] == (verdict != "FAIL")
+    assert t["expected_order"] == expected
