@@ -609,14 +609,16 @@ def write(report_dir: Path, m: dict, base: Path | None = None) -> list[str]:
         if f is None:
             old = base / f"map_{case}.png"
             missing = [x for x in (r["run_file"], r["reference"]) if not x or not Path(x).exists()]
-            where = ", ".join(str(x) for x in missing) or "the files could not be read"
+            where = (", ".join(os.path.relpath(x, base.resolve()) if x else "(none)"
+                               for x in missing) + " not found relative to the folder"
+                     if missing else "its files could not be read")
             if old.is_file() and old.resolve() != (report_dir / old.name).resolve():
                 shutil.copy2(old, report_dir / old.name)
                 f = old.name
                 report_notes.append(f"map of {case} kept from the earlier report: not redrawn, "
-                                    f"{where} not found")
+                                    f"{where}")
             else:
-                report_notes.append(f"no map of {case}: {where} not found")
+                report_notes.append(f"no map of {case}: {where}")
         if f:
             maps[case] = f
     figs = {"convergence": convergence_figure(m["convergence"], report_dir),
