@@ -86,8 +86,8 @@ def bounds_from_centres(centres: np.ndarray, start: float, stop: float) -> np.nd
 # centres. Latitudes: the regular cell-centred edges when the centres are
 # those of n equal cells; the Gaussian edges when they are the Gauss-Legendre
 # latitudes of n points (sin of the edges = -1 + the cumulative Gauss weights,
-# so that each cell's exact area is its quadrature weight: the grid cells
-# cdo and the spectral models assign to a Gaussian grid); otherwise midway
+# so that each cell's exact area is its quadrature weight, the area the
+# model's own Gaussian quadrature gives the point); otherwise midway
 # between centres, the poles closing the end cells. Longitudes: a regular
 # global axis, edges midway between centres (periodic).
 
