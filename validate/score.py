@@ -69,6 +69,24 @@ def _height(run: fields.FieldFile, ref: fields.FieldFile):
     return h + run.hs, h_ref + ref.hs, "h+hs"
 
 
+def same_case(run: fields.FieldFile, ref: fields.FieldFile) -> list[str]:
+    """Raise unless run and reference are the same case and variant (alpha,
+    perturbed; issue 13, defect 8); the notes when a file does not say."""
+    rc, fc = run.case.strip(), ref.case.strip()
+    if not rc or not fc:
+        who = run.path if not rc else ref.path
+        return [f"{who} has no 'case' attribute: case and variant not checked"]
+    if rc.upper() != fc.upper():
+        raise ValidationError(f"{run.path} is case {rc}, its reference {ref.path} is case {fc}")
+    for k in reference.VARIANT_PARAMETERS:
+        if k in run.attrs or k in ref.attrs:
+            if not reference._same(run.attrs.get(k), ref.attrs.get(k), None, k):
+                raise ValidationError(
+                    f"{run.path} is {rc} {k}={run.attrs.get(k, 0)}, its reference {ref.path} "
+                    f"has {k}={ref.attrs.get(k, 0)}")
+    return []
+
+
 def _cost(run: fields.FieldFile) -> dict:
     diag = run.diagnostics
     wall = run.attrs.get("wall_seconds")
@@ -88,8 +106,11 @@ def _cost(run: fields.FieldFile) -> dict:
 
 
 def score(run_path, reference_path=None, time_days: float | None = None,
-          reference_dir=None) -> dict:
-    run = fields.read(run_path)
+          reference_dir=None, names: dict[str, str] | None = None) -> dict:
+    """names: the run file's variables for h, u, v, zeta, hs (--var), for another
+    model's output; a run on another grid is remapped conservatively to the
+    reference's (fields.remapped)."""
+    run = fields.read(run_path, names, time_days)
     if run.days.size == 0:
         raise ValidationError(f"{run.path}: no output times")
     if time_days is not None:
@@ -106,7 +127,15 @@ def score(run_path, reference_path=None, time_days: float | None = None,
                                         run_days=[float(run.days[i]) for i in run_indices],
                                         exclude=run.path)
     ref = fields.read(reference_path)
-    fields.same_grid(run, ref)
+    identity_notes = same_case(run, ref)
+    if not fields.on_same_grid(run, ref):
+        if run.lat.size * run.lon.size > 0 and ref.grid.startswith("regular"):
+            identity_notes.append(f"run on the {run.grid} grid remapped to the reference's "
+                                  f"{ref.grid} grid (first-order conservative, exact cell "
+                                  f"overlaps: validate/remap.py)")
+            run = fields.remapped(run, ref)
+        else:
+            fields.same_grid(run, ref)
     for f in (run, ref):
         for name in ("h", "u", "v"):
             f.require(name)
@@ -119,7 +148,7 @@ def score(run_path, reference_path=None, time_days: float | None = None,
                                   f"(has days {_days_list(ref.days)})")
         pairs.append((i, j))
 
-    notes: list[str] = []
+    notes: list[str] = list(identity_notes)
     reasons: list[str] = []
     height, height_ref, height_measure = _height(run, ref)
     with_zeta = ref.has("zeta") and run.has("zeta")

@@ -7,7 +7,8 @@ Statuses of a run (kept apart in the summary):
     FAIL    scored, and invalid or over a threshold (a missed threshold)
     ERROR   failed to run or to score (non-zero exit, no output, bad file)
     NOREF   ran, but there is no reference to score it against
-    XFAIL   FAIL or ERROR of a case the catalog marks expected_failure
+    XFAIL   FAIL of a case the catalog marks expected_failure (a run that
+            crashed or could not be scored is ERROR, always: issue 13)
     XPASS   PASS of such a case where its thresholds applied (noted; does
             not fail the campaign)
 
@@ -31,12 +32,21 @@ from .plan import DAYS_TOL, Run, days_csv
 NORMS = score.NORM_KEYS
 DRIFTS = tuple(f"{p}{n}_drift" for n in score.DRIFT_NAMES for p in ("", "max_abs_"))
 FAILING = ("FAIL", "ERROR")
+# Every row has these keys, None until scored, so that a row of a run that
+# failed to run reads like any other (the report, the CSV).
+SCORED_KEYS = ("reference", "time_days", "height_measure", *NORMS, *DRIFTS, "wall_seconds",
+               "core_seconds", "steps", "verdict", "stability", "per_time", "drift_series",
+               "provenance")
+# sphsw's exit status for a run it stopped as unstable (NaN, h <= 0, ...):
+# an invalid result (FAIL), not a crash (ERROR).
+EXIT_UNSTABLE = 3
 
 
 def thresholds_for(r: Run) -> tuple[dict, str | None]:
     """(limits applicable to this run, why not applicable or None)."""
     th = dict(r.catalog.get("thresholds", {}))
     th.pop("expected_failure", None)
+    th.pop("order", None)          # the expected convergence order (tables.py), not a limit
     at_n = th.pop("particles", None)
     if not th:
         return {}, "no thresholds in the catalog"
@@ -61,9 +71,17 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
            "run_folder": str(r.folder), "run_file": str(r.run_file),
            "command": rec.get("command"), "reused": rec.get("reused", False),
            "wall_seconds_measured": rec.get("wall_seconds_measured"),
-           "reference_kind": r.reference_kind, "reasons": [], "notes": []}
+           "reference_kind": r.reference_kind, "reasons": [], "notes": [],
+           **{k: None for k in SCORED_KEYS}}
     xfail = expected_failure(r)
     row["expected_failure"] = xfail
+    row["run_log"] = str(r.folder / "run.log")
+    order = r.catalog.get("thresholds", {}).get("order")
+    row["expected_order"] = float(order) if order is not None and r.method == "sph" else None
+    if rec.get("exit_status") == EXIT_UNSTABLE and r.method == "sph":
+        row.update(status="FAIL", verdict="FAIL")
+        row["reasons"].append(f"unstable: {rec.get('error', 'exit status 3')}")
+        return finish_status(row, xfail)
     if rec.get("exit_status") != 0:
         row.update(status="ERROR", verdict=None)
         row["reasons"].append(f"failed to run: {rec.get('error', 'unknown error')}")
@@ -91,9 +109,7 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
         row.update(status="ERROR", verdict=None)
         row["reasons"].append(f"failed to score: {e}")
         return finish_status(row, xfail)
-    for k in ("reference", "time_days", "height_measure", *NORMS, *DRIFTS, "wall_seconds",
-              "core_seconds", "steps", "verdict", "stability", "per_time", "drift_series",
-              "provenance"):
+    for k in SCORED_KEYS:
         row[k] = s.get(k)
     row["reasons"] += s["reasons"]
     row["notes"] += s["notes"]
@@ -124,15 +140,27 @@ def cost_only(row: dict, r: Run) -> None:
 
 
 def finish_status(row: dict, xfail: str | None) -> dict:
-    """Expected failures: FAIL/ERROR -> XFAIL; PASS -> XPASS only where the catalog's
-    thresholds applied (a valid run outside them stays PASS, with the note)."""
+    """Expected failures: FAIL -> XFAIL; PASS -> XPASS only where the catalog's
+    thresholds applied (a valid run outside them stays PASS, with the note).
+    ERROR stays ERROR: a crash is not the expected failure of a scheme."""
     if xfail:
-        if row["status"] in FAILING:
+        if row["status"] == "FAIL":
             row["status"] = "XFAIL"
         elif row["status"] == "PASS" and row.get("thresholds"):
             row["status"] = "XPASS"
         row["notes"].append(f"expected failure (catalog): {xfail}")
     return row
+
+
+def headline_run(rs: list[dict]) -> dict | None:
+    """The run a case's verdict judged: an SPH run the catalog's thresholds applied to
+    (one that missed them first), else the scored SPH run with the most particles
+    (longest first). The summary's headline and the report's maps are this run."""
+    sph = [r for r in rs if r["method"] == "sph" and r.get("l2_h") is not None]
+    judged = [r for r in sph if r.get("thresholds")]
+    pool = judged or sph
+    return max(pool, key=lambda r: (bool(r.get("thresholds_missed")), r["n"], r["days"]),
+               default=None)
 
 
 def case_summary(rows: list[dict], conv: list[dict], skipped: list[dict]) -> list[dict]:
@@ -158,16 +186,17 @@ def case_summary(rows: list[dict], conv: list[dict], skipped: list[dict]) -> lis
             status = "PASS"
         else:
             status = "NOREF"
-        sph = [r for r in rs if r["method"] == "sph" and r.get("l2_h") is not None]
-        head = max(sph, key=lambda r: (r["n"], r["days"]), default=None)
+        head = headline_run(rs)
         out.append({
             "case": cid, "status": status, "runs": len(rs), "counts": counts,
             "wall_seconds": sum(r.get("wall_seconds_measured") or 0.0 for r in rs),
             "core_seconds": sum(r.get("core_seconds") or 0.0 for r in rs),
             "headline": None if head is None else {
                 "resolution": head["resolution"], "variant": head["variant"],
-                "time_days": head["time_days"], "l2_h": head["l2_h"],
-                "energy_drift": head.get("energy_drift")},
+                "days": head["days"], "time_days": head["time_days"], "l2_h": head["l2_h"],
+                "energy_drift": head.get("energy_drift"),
+                "judged": bool(head.get("thresholds")),
+                "thresholds": head.get("thresholds") or {}},
             "convergence_failures": [x for c in conv_fail for x in c["reasons"]],
             "reasons": sorted({x for r in rs for x in r["reasons"]}
                               | {x for r in rs if r["status"] == "NOREF" for x in r["notes"]}),
