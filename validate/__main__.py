@@ -79,6 +79,8 @@ def _parser(prog: str = "python3 -m validate") -> argparse.ArgumentParser:
     from . import bitwise, compare
     compare.add_parser(sub)
     bitwise.add_parser(sub)
+    from . import wave_phase
+    wave_phase.add_parser(sub)
     return p
 
 
@@ -135,6 +137,11 @@ def _compare(a) -> int:
     return compare.main(a)
 
 
+def _wave_phase(a) -> int:
+    from . import wave_phase
+    return wave_phase.main(a)
+
+
 def _bitwise(a) -> int:
     from . import bitwise
     return bitwise.main(a)
@@ -145,7 +152,7 @@ def main(argv=None, prog: str = "python3 -m validate") -> int:
     try:
         return {"score": _score, "convergence": _convergence, "find-reference": _find,
                 "campaign": campaign.main, "report": _report, "compare": _compare,
-                "bitwise": _bitwise}[a.command](a)
+                "bitwise": _bitwise, "wave-phase": _wave_phase}[a.command](a)
     except ValidationError as e:
         print(f"validate: {e}", file=sys.stderr)
         return EXIT_INPUT
