@@ -3,6 +3,7 @@
 # Shared by every part that writes field files.
 add_library(sphsw_format STATIC
   format/lat_lon_grid.cpp
+  format/atomic_output.cpp
   format/field_file.cpp
   format/provenance.cpp
   format/run_attributes.cpp)

@@ -2,6 +2,8 @@
 
 #include <netcdf.h>
 
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace sphsw {
@@ -152,6 +154,48 @@ RestartFile read_restart(const std::string& path) {
     throw std::runtime_error("cannot restart from '" + path + "': " + e.what());
   }
   return r;
+}
+
+void check_restart_state(const ParticleSnapshot& s, double radius, bool momentum, const std::string& path) {
+  const std::size_t n = s.size();
+  auto bad = [&](std::size_t i, const char* quantity, double value, const char* rule) {
+    char line[512];
+    std::snprintf(line, sizeof line, "cannot restart from '%s': particle %lld has %s = %.17g (%s)", path.c_str(),
+                  static_cast<long long>(s.id[i]), quantity, value, rule);
+    return std::invalid_argument(line);
+  };
+  std::vector<char> seen(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto id = s.id[i];
+    if (id < 0 || static_cast<std::size_t>(id) >= n || seen[static_cast<std::size_t>(id)])
+      throw std::invalid_argument("cannot restart from '" + path + "': particle ids are not 0.." +
+                                  std::to_string(n - 1) + " once each (id " + std::to_string(id) + ")");
+    seen[static_cast<std::size_t>(id)] = 1;
+  }
+  auto each = [&](const std::vector<double>& a, const char* name) {
+    for (std::size_t i = 0; i < a.size() && i < n; ++i)
+      if (!std::isfinite(a[i])) throw bad(i, name, a[i], "must be finite");
+  };
+  each(s.x, "position x"); each(s.y, "position y"); each(s.z, "position z");
+  each(s.u, "velocity u"); each(s.v, "velocity v"); each(s.w, "velocity w");
+  each(s.h, "depth h"); each(s.m, "mass m");
+  each(s.ax, "acceleration ax"); each(s.ay, "acceleration ay"); each(s.az, "acceleration az");
+  each(s.zeta, "vorticity zeta"); each(s.balsara, "Balsara factor"); each(s.velocity_gradient, "velocity gradient");
+  each(s.volume, "volume");
+  for (std::size_t i = 0; i < n; ++i) {
+    // The drift keeps |X| = a to round-off (geodesic motion, renormalised
+    // each step): 1e-9 relative (6 mm on the Earth) is far above round-off
+    // over any run and far below any real displacement.
+    const double r = std::sqrt(s.x[i] * s.x[i] + s.y[i] * s.y[i] + s.z[i] * s.z[i]);
+    if (!(std::abs(r / radius - 1) <= 1e-9)) throw bad(i, "|X| - a [m]", r - radius, "must be 0: on the sphere");
+    if (momentum) {
+      if (!(s.m[i] > 0)) throw bad(i, "mass m", s.m[i], "must be > 0");
+      if (!(s.h[i] > 0)) throw bad(i, "depth h", s.h[i], "must be > 0");
+    } else {
+      if (!(s.m[i] >= 0)) throw bad(i, "mass m", s.m[i], "must be >= 0: the tracer's V h");
+      if (i < s.volume.size() && !(s.volume[i] > 0)) throw bad(i, "volume", s.volume[i], "must be > 0");
+    }
+  }
 }
 
 } // namespace sphsw

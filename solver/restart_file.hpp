@@ -23,4 +23,12 @@ struct RestartFile {
 // line naming the file and what is missing.
 RestartFile read_restart(const std::string& path);
 
+// Checks a restart's particle state before a run trusts it: ids 0..N-1 once
+// each, finite positions on the sphere of 'radius', finite velocities and
+// lagged quantities, and for a case with dynamics (momentum) positive,
+// finite mass and depth (an advection-only case carries a tracer h >= 0 and
+// its mass V h). Throws std::invalid_argument with one line naming the
+// file, the particle id, the quantity and its value.
+void check_restart_state(const ParticleSnapshot& state, double radius, bool momentum, const std::string& path);
+
 } // namespace sphsw

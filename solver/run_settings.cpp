@@ -15,19 +15,6 @@ std::string number_text(double x) {
   return buf;
 }
 
-void check_range(const std::string& name, const NumberRange& r, double x) {
-  const std::string got = ", got " + number_text(x);
-  if (!std::isfinite(x)) throw std::invalid_argument("--" + name + " must be a finite number" + got);
-  if (r.whole && x != std::floor(x)) throw std::invalid_argument("--" + name + " must be a whole number" + got);
-  const bool low_ok = r.low_open ? x > r.low : x >= r.low;
-  const bool high_ok = r.high_open ? x < r.high : x <= r.high;
-  if (low_ok && high_ok) return;
-  if (std::isinf(r.high))
-    throw std::invalid_argument("--" + name + " must be " + (r.low_open ? "> " : ">= ") + number_text(r.low) + got);
-  throw std::invalid_argument("--" + name + " must lie in " + (r.low_open ? "(" : "[") + number_text(r.low) + ", " +
-                              number_text(r.high) + (r.high_open ? ")" : "]") + got);
-}
-
 // An option whose value is a number held by the member that 'member'
 // returns (a generic lambda, so that it serves both const and non-const
 // settings).
@@ -64,11 +51,16 @@ SettingOption name_option(std::string name, std::string attribute, std::string h
 }
 
 std::vector<SettingOption> make_options() {
-  NumberRange non_negative{0.0};
   std::vector<SettingOption> all;
+  // Upper bounds catch typos (an exponent too many) before a run starts;
+  // each says why it lies where it does. Counts are bounded so that their
+  // conversion to the member's integer type is defined.
+  // particles: 642 is the smallest icosahedral set on which every case's
+  // kernel support has neighbours; above 1e9 no machine holds the set (about
+  // 2 kB per particle, memory_estimate.hpp checks the actual machine).
   auto particles = number_option("particles", "particles",
-                                 "Number of particles (>= 642; 10*4^k+2 gives icosahedral sets)",
-                                 {642.0, NumberRange{}.high, false, false, true},
+                                 "Number of particles (642 to 1e9; 10*4^k+2 gives icosahedral sets)",
+                                 {642.0, 1e9, false, false, true},
                                  [](auto& s) -> auto& { return s.simulation.particles; });
   particles.alias = "-N";
   particles.from_catalog = false; // a case's resolutions are its ladder
@@ -81,27 +73,36 @@ std::vector<SettingOption> make_options() {
                               [](auto& s) -> auto& { return s.simulation.scheme.eta; }));
   all.push_back(name_option("gradient", "pressure_gradient", "Pressure gradient", pressure_gradients,
                             [](auto& s) -> auto& { return s.simulation.scheme.gradient; }));
-  all.push_back(number_option("viscosity", "viscosity_alpha", "Artificial viscosity alpha (0 switches it off)",
-                              non_negative, [](auto& s) -> auto& { return s.simulation.scheme.viscosity_alpha; }));
-  all.push_back(number_option("viscosity-beta", "viscosity_beta", "Artificial viscosity beta", non_negative,
+  // Monaghan's alpha and beta are of order 1 (Monaghan 1992: alpha = 1,
+  // beta = 2); ten times the largest in use is the bound.
+  all.push_back(number_option("viscosity", "viscosity_alpha", "Artificial viscosity alpha, in [0, 20] (0 switches it off)",
+                              {0.0, 20.0}, [](auto& s) -> auto& { return s.simulation.scheme.viscosity_alpha; }));
+  all.push_back(number_option("viscosity-beta", "viscosity_beta", "Artificial viscosity beta, in [0, 20]", {0.0, 20.0},
                               [](auto& s) -> auto& { return s.simulation.scheme.viscosity_beta; }));
   all.push_back(name_option("viscosity-switch", "viscosity_switch", "Viscosity switch", viscosity_switches,
                             [](auto& s) -> auto& { return s.simulation.scheme.viscosity_switch; }));
+  // The repulsion acts on listed pairs only, those within the support
+  // 2 eta spacings >= 1.6 spacings (eta >= 0.8): a larger radius would act
+  // on some pairs within it and not on others.
   all.push_back(number_option("contact-radius", "contact_radius",
-                              "Contact repulsion radius over spacing (0 switches it off)", {},
+                              "Contact repulsion radius over spacing, in [0, 1.6] (0 switches it off)", {0.0, 1.6},
                               [](auto& s) -> auto& { return s.simulation.scheme.contact_radius; }));
-  all.push_back(number_option("contact-strength", "contact_strength", "Contact repulsion strength C", {},
-                              [](auto& s) -> auto& { return s.simulation.scheme.contact_strength; }));
+  // C scales a potential against the pressure force of a depth change of h
+  // over H: C of order 1 balances it; beyond 100 the repulsion is stiffer
+  // than the gravity waves by a factor the CFL step (set by the waves and
+  // the flow alone) does not resolve. A negative C attracts: no repulsion.
+  all.push_back(number_option("contact-strength", "contact_strength", "Contact repulsion strength C, in [0, 100]",
+                              {0.0, 100.0}, [](auto& s) -> auto& { return s.simulation.scheme.contact_strength; }));
   all.push_back(number_option("cfl", "cfl", "Courant number on (sqrt(g h) + |u|) and H", {0.0, 2.0, true, false},
                               [](auto& s) -> auto& { return s.simulation.cfl; }));
   all.push_back(number_option("skin", "skin", "Verlet skin, fraction of the kernel support", {0.0, 1.0},
                               [](auto& s) -> auto& { return s.simulation.scheme.skin; }));
-  all.push_back(number_option("diagnostics-every", "diagnostics_every", "Steps between diagnostics",
-                              {1.0, NumberRange{}.high, false, false, true},
+  all.push_back(number_option("diagnostics-every", "diagnostics_every", "Steps between diagnostics (1 to 1e9)",
+                              {1.0, 1e9, false, false, true},
                               [](auto& s) -> auto& { return s.diagnostics_every; }));
   all.push_back(number_option("rebalance-every", "",
-                              "Neighbour-list rebuilds between load re-balancing of the ranks (0: never)",
-                              {0.0, NumberRange{}.high, false, false, true},
+                              "Neighbour-list rebuilds between load re-balancing of the ranks (0: never; at most 1e9)",
+                              {0.0, 1e9, false, false, true},
                               [](auto& s) -> auto& { return s.simulation.rebalance_every; }));
   return all;
 }
@@ -113,11 +114,44 @@ void validate(const SettingOption& o, const SettingValue& v) {
     o.assign(scratch, v); // throws for an unknown name
   } else {
     if (!std::holds_alternative<double>(v)) throw std::invalid_argument("--" + o.name + " takes a number");
-    check_range(o.name, o.range, std::get<double>(v));
+    check_number(o.name, o.range, std::get<double>(v));
   }
 }
 
 } // namespace
+
+void check_number(const std::string& name, const NumberRange& r, double x) {
+  const std::string got = ", got " + number_text(x);
+  if (!std::isfinite(x)) throw std::invalid_argument("--" + name + " must be a finite number" + got);
+  if (r.whole && x != std::floor(x)) throw std::invalid_argument("--" + name + " must be a whole number" + got);
+  const bool low_ok = r.low_open ? x > r.low : x >= r.low;
+  const bool high_ok = r.high_open ? x < r.high : x <= r.high;
+  if (low_ok && high_ok) return;
+  if (std::isinf(r.high))
+    throw std::invalid_argument("--" + name + " must be " + (r.low_open ? "> " : ">= ") + number_text(r.low) + got);
+  throw std::invalid_argument("--" + name + " must lie in " + (r.low_open ? "(" : "[") + number_text(r.low) + ", " +
+                              number_text(r.high) + (r.high_open ? ")" : "]") + got);
+}
+
+double parse_number(const std::string& name, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::out_of_range&) {
+    throw std::invalid_argument("--" + name + ": '" + text + "' is out of the range of a double");
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw std::invalid_argument("--" + name + ": '" + text + "' is not a number");
+  return value;
+}
+
+double parse_number(const std::string& name, const std::string& text, const NumberRange& range) {
+  const double x = parse_number(name, text);
+  check_number(name, range, x);
+  return x;
+}
 
 void SettingOption::set(RunSettings& s, const SettingValue& value) const {
   validate(*this, value);
@@ -126,15 +160,7 @@ void SettingOption::set(RunSettings& s, const SettingValue& value) const {
 
 SettingValue SettingOption::parse(const std::string& text) const {
   if (is_name) return text;
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) throw std::invalid_argument("--" + name + ": '" + text + "' is not a number");
-  return value;
+  return parse_number(name, text);
 }
 
 std::string SettingOption::text(const RunSettings& s) const {

@@ -33,6 +33,24 @@ struct NumberRange {
   bool whole = false; // whole numbers only
 };
 
+// Checks x against the range: finite, whole if asked, within the bounds;
+// else std::invalid_argument with one line naming --name and the range.
+void check_number(const std::string& name, const NumberRange& range, double x);
+// The number of a command-line word ("1.5", "nan", "1e400", "abc"): throws
+// std::invalid_argument naming --name unless the whole word is a number.
+double parse_number(const std::string& name, const std::string& text);
+// Both: the word as a number in the range.
+double parse_number(const std::string& name, const std::string& text, const NumberRange& range);
+
+// The ranges of the run's numbers that are not settings of the scheme
+// (alpha's is the case's, [0, pi], checked by the case).
+namespace run_ranges {
+// Days of a run, and between checkpoints: the catalog's longest run is 40
+// days; 1e4 days (27 years) is far beyond any test case and catches a typo.
+inline constexpr NumberRange days{0.0, 1e4, true, false};
+inline constexpr NumberRange checkpoint_every{0.0, 1e4, true, false};
+} // namespace run_ranges
+
 struct SettingOption {
   std::string name;      // "viscosity-beta": --viscosity-beta, [solver] viscosity-beta
   std::string alias;     // a short command-line form ("-N"), may be empty

@@ -65,3 +65,11 @@ add_test(NAME mpi_cases_rank_counts_and_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_cases_rank_counts.sh $<TARGET_FILE:sphsw> ${MPIEXEC_PROGRAM}
                  ${CMAKE_CURRENT_BINARY_DIR}/mpi_case_runs)
 set_tests_properties(mpi_cases_rank_counts_and_restart PROPERTIES PROCESSORS 2 TIMEOUT 1200 LABELS "mpi;slow")
+
+# Every bad input and fault of the command line, as a table (tests/cli,
+# pytest): exit status, the one-line message, and nothing written or lost.
+add_test(NAME cli_bad_input
+         COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_bad_input PROPERTIES
+                     ENVIRONMENT "SPHSW=$<TARGET_FILE:sphsw>;SPHSW_SPECTRAL=$<TARGET_FILE:sphsw-spectral>;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                     TIMEOUT 900 LABELS slow)

@@ -1,11 +1,12 @@
 #include "reference/format/field_file.hpp"
 
 #include <netcdf.h>
+#include <netcdf_mem.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace sphsw::format {
 
@@ -31,10 +32,6 @@ namespace {
 
 void put_text(int ncid, int varid, const std::string& key, const std::string& value) {
   nc_check(nc_put_att_text(ncid, varid, key.c_str(), value.size(), value.c_str()), "attribute " + key);
-}
-
-std::string temporary_name(const std::string& path) {
-  return path + ".partial." + std::to_string(::getpid());
 }
 
 void write_contents(int ncid, const FieldFile& f) {
@@ -110,30 +107,56 @@ void write_contents(int ncid, const FieldFile& f) {
 
 } // namespace
 
-void check_writable(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (path.empty() || p.filename().empty())
-    throw std::runtime_error("output path '" + path + "' names no file");
-  if (!fs::is_directory(dir, ec))
-    throw std::runtime_error("output directory '" + dir.string() + "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw std::runtime_error("output directory '" + dir.string() + "' is not writable");
-  if (fs::is_directory(p, ec)) throw std::runtime_error("output path '" + path + "' is a directory");
+namespace {
+
+// The bytes the file takes, from building it in memory (netCDF's in-memory
+// files on HDF5's core driver). Not the file itself: netCDF cannot reopen
+// such an image for writing (its groups do not track creation order), and
+// users and tests edit run files (ncatted, netCDF4 "a").
+std::size_t encoded_size(const FieldFile& file) {
+  std::size_t values = 0;
+  for (const auto& v : file.variables) values += v.values.size();
+  int ncid = -1;
+  NC_memio memio{};
+  try {
+    nc_check(nc_create_mem("in-memory", NC_NETCDF4, (1u << 20) + 4 * values, &ncid), "creating it in memory");
+    write_contents(ncid, file);
+    const int status = nc_close_memio(ncid, &memio);
+    ncid = -1;
+    nc_check(status, "closing it in memory");
+  } catch (...) {
+    if (ncid >= 0) nc_abort(ncid);
+    std::free(memio.memory);
+    throw;
+  }
+  std::free(memio.memory);
+  return memio.size;
 }
+
+} // namespace
 
 void write_field_file(const std::string& path, const FieldFile& file) {
   check_writable(path);
-  const std::string tmp = temporary_name(path);
+  remove_stale_partials(path);
+  const std::string tmp = partial_name(path);
+  PartialFileGuard guard(tmp); // SIGTERM, SIGINT remove it
   int ncid = -1;
   try {
+    // A full disk must be found before HDF5 writes: when nc_close fails for
+    // lack of space, HDF5 keeps the half-closed file and crashes in
+    // H5F__close_cb at exit (netCDF 4.9.0, HDF5 1.10.8: exit 139 after the
+    // error line). So the file is built in memory first, and written only if
+    // the file system has its size free, with a margin of 10 % and 1 MiB for
+    // the on-disk layout. (A disk filled by others between the check and the
+    // write can still hit the library's bug.)
+    const std::size_t bytes = encoded_size(file);
+    check_free_space(path, bytes + bytes / 10 + (1u << 20));
     nc_check(nc_create(tmp.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid), "creating " + tmp);
     write_contents(ncid, file);
     const int status = nc_close(ncid);
     ncid = -1;
     nc_check(status, "closing " + tmp);
+    sync_file(tmp); // on disk before the rename makes it visible
     std::filesystem::rename(tmp, path);
   } catch (const std::exception& e) {
     if (ncid >= 0) nc_close(ncid);

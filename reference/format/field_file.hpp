@@ -2,9 +2,11 @@
 // reference): netCDF-4, CF-1.8, dimensions (time, lat, lon) on a LatLonGrid.
 //
 // Nothing appears at the final path unless the write completed: the file is
-// written under a temporary name in the same directory and renamed.
+// written under a temporary name in the same directory and renamed
+// (atomic_output.hpp).
 #pragma once
 
+#include "reference/format/atomic_output.hpp" // check_writable, the temporary name
 #include "reference/format/lat_lon_grid.hpp"
 
 #include <functional>
@@ -42,10 +44,6 @@ struct FieldFile {
 // Writes 'file' to 'path' atomically. Throws std::runtime_error with one line
 // naming the path and the netCDF error on failure; a partial file is removed.
 void write_field_file(const std::string& path, const FieldFile& file);
-
-// Checks that 'path' can be created (its directory exists and is writable),
-// so that a long run fails at once rather than at the end.
-void check_writable(const std::string& path);
 
 // Standard metadata for the usual variables.
 GridVariable depth_variable();       // h

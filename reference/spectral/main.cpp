@@ -28,7 +28,8 @@ using namespace sphsw::spectral;
 struct RunOptions {
   std::string case_id, out;
   int truncation = 42;
-  double days = -1, dt = 0;
+  std::optional<double> days;
+  double dt = 0;
   std::vector<double> output_days;
   std::optional<double> alpha, hyperdiffusion, diffusion;
   bool perturbed = false;
@@ -48,8 +49,32 @@ std::string format_number(double x) {
 
 void append(std::vector<double>& all, const std::vector<double>& one) { all.insert(all.end(), one.begin(), one.end()); }
 
+// Every number finite and in its range, before anything runs, in one place
+// (CLI11's Range and PositiveNumber checks let NaN through: every
+// comparison with it is false).
+void check_numbers(const RunOptions& o) {
+  auto check = [](const char* name, double x, double low, bool low_open, double high) {
+    const bool ok = std::isfinite(x) && (low_open ? x > low : x >= low) && x <= high;
+    if (!ok)
+      throw std::invalid_argument(std::string("--") + name + " must be a finite number " +
+                                  (std::isinf(high) ? std::string(low_open ? "> " : ">= ") + format_number(low)
+                                                    : std::string("in ") + (low_open ? "(" : "[") + format_number(low) +
+                                                          ", " + format_number(high) + "]") +
+                                  ", got " + format_number(x));
+  };
+  // 1e4 days: far beyond any test case's run (the catalog's longest is 40).
+  if (o.days) check("days", *o.days, 0, true, 1e4);
+  if (o.dt != 0) check("dt", o.dt, 0, true, 86400);
+  if (o.hyperdiffusion) check("hyperdiffusion", *o.hyperdiffusion, 0, false, HUGE_VAL);
+  if (o.diffusion) check("diffusion", *o.diffusion, 0, false, HUGE_VAL);
+  check("asselin", o.asselin, 0, false, 1);
+  check("filter-alpha", o.williams_alpha, 0, false, 1);
+  for (double d : o.output_days) check("output-days", d, 0, true, 1e4);
+}
+
 int run(const RunOptions& o, int argc, char** argv) {
   format::Provenance provenance(argc, argv, 1);
+  check_numbers(o);
   omp_set_num_threads(o.threads);
   CaseOptions case_options;
   case_options.alpha = o.alpha;
@@ -59,9 +84,9 @@ int run(const RunOptions& o, int argc, char** argv) {
     throw std::invalid_argument("case " + c->id() + " is not one the spectral model runs (its catalog file " +
                                 c->catalog().file + " has no [spectral] table)");
 
-  const double days = o.days >= 0 ? o.days : c->default_days();
+  const double days = o.days ? *o.days : c->default_days();
   std::vector<double> output_days = o.output_days.empty() ? c->default_output_days() : o.output_days;
-  if (o.days >= 0 && o.output_days.empty()) output_days = {days};
+  if (o.days && o.output_days.empty()) output_days = {days};
   for (double d : output_days)
     if (!(d > 0 && d <= days + 1e-12))
       throw std::invalid_argument("output day " + format_number(d) + " lies outside (0, " + format_number(days) + "]");
@@ -178,7 +203,7 @@ int main(int argc, char** argv) {
   r->add_option("--out", o.out, "output field file (netCDF)")->required();
   r->add_option("--output-days", o.output_days, "output days, comma separated (default: the case's, or --days)")
       ->delimiter(',');
-  r->add_option("--dt", o.dt, "time step [s] (default from T and the initial wind)")->check(CLI::PositiveNumber);
+  r->add_option("--dt", o.dt, "time step [s], in (0, 86400] (default from T and the initial wind)");
   r->add_option("--alpha", o.alpha, "rotation angle [rad] (W2, LSB)");
   r->add_flag("--perturbed", o.perturbed, "perturbed variant (GAL), as sphsw run --perturbed");
   r->add_option("--hyperdiffusion", o.hyperdiffusion, "del^4 coefficient K4 [m^4/s]");
@@ -186,9 +211,8 @@ int main(int argc, char** argv) {
   r->add_flag("--no-dissipation", o.no_dissipation, "no dissipation at all");
   r->add_option("--scheme", o.scheme, "time scheme: si-leapfrog (as STSWM) or rk4 (Lawson RK4, fourth order)")
       ->check(CLI::IsMember({"si-leapfrog", "rk4"}));
-  r->add_option("--asselin", o.asselin, "time filter strength nu (0: off)")->check(CLI::Range(0.0, 1.0));
-  r->add_option("--filter-alpha", o.williams_alpha, "RAW filter alpha (1 Robert-Asselin, 0.53 Williams)")
-      ->check(CLI::Range(0.0, 1.0));
+  r->add_option("--asselin", o.asselin, "time filter strength nu, in [0, 1] (0: off)");
+  r->add_option("--filter-alpha", o.williams_alpha, "RAW filter alpha, in [0, 1] (1 Robert-Asselin, 0.53 Williams)");
   r->add_option("--threads", o.threads, "OpenMP threads for the transforms")->check(CLI::Range(1, 256));
   r->add_flag("--quiet,-q", o.quiet, "no progress lines");
   try {

@@ -9,6 +9,7 @@
 #include "reference/format/field_file.hpp"
 #include "reference/format/provenance.hpp"
 #include "reference/format/run_attributes.hpp"
+#include "solver/memory_estimate.hpp"
 #include "solver/restart_file.hpp"
 #include "solver/run_driver.hpp"
 #include "solver/run_settings.hpp"
@@ -57,7 +58,7 @@ namespace {
 // name (setting_options()).
 struct RunRequest {
   std::string case_id, out, output_days, restart;
-  std::optional<double> alpha, days;
+  std::string alpha, days; // numbers, parsed and checked by parse_number (run_settings.hpp)
   bool perturbed = false, quiet = false;
   std::map<std::string, std::string> given;
 };
@@ -96,7 +97,7 @@ CaseOptions case_from_restart(const RunRequest& r, const format::Attributes& a, 
     return std::invalid_argument(std::string("--") + option + " differs from the restart file's value; a restarted "
                                  "run keeps the case and scheme of the run it continues");
   };
-  if (r.alpha && r.alpha != o.alpha) throw differs("alpha");
+  if (!r.alpha.empty() && parse_number("alpha", r.alpha, NumberRange{}) != o.alpha) throw differs("alpha");
   if (r.perturbed && o.perturbed != true) throw differs("perturbed");
   return o;
 }
@@ -119,17 +120,18 @@ ResolvedRun resolve(const RunRequest& r) {
   } else if (case_id.empty()) {
     throw std::invalid_argument("--case is required (or --restart RUN.nc)");
   } else {
-    options.alpha = r.alpha;
+    if (!r.alpha.empty()) options.alpha = parse_number("alpha", r.alpha, NumberRange{}); // finite; the case checks its range
     if (r.perturbed) options.perturbed = true;
   }
   run.test_case = make_case(case_id, options);
+  if (run.restart) check_restart_state(run.restart->state, earth::radius, run.test_case->terms().momentum, r.restart);
   // The catalog's per-case solver settings (the [solver] table of its TOML
   // file) replace the solver's defaults, the command line overrides both; a
   // restart has them from its file already.
   if (!run.restart) run.catalog_note = apply_catalog_settings(run.settings, run.test_case->catalog(), given_names);
   for (const auto& [name, value] : given) find_setting_option(name)->set(run.settings, value);
 
-  run.days = r.days ? *r.days : run.test_case->default_days();
+  run.days = !r.days.empty() ? parse_number("days", r.days, run_ranges::days) : run.test_case->default_days();
   if (!r.output_days.empty()) {
     run.output_days = parse_number_list(r.output_days, "--output-days");
   } else {
@@ -144,7 +146,7 @@ ResolvedRun resolve(const RunRequest& r) {
 // learns the verdict).
 void check(ResolvedRun& run, const RunRequest& r, int rank) {
   const double days = run.days;
-  if (!(days > 0) || !std::isfinite(days)) throw std::invalid_argument("--days must be positive");
+  check_number("days", run_ranges::days, days);
   if (run.restart && !(days > run.start_day))
     throw std::invalid_argument("--days (the day the run ends, counted from the case's start) must exceed the "
                                 "restart file's last day " + std::to_string(run.start_day));
@@ -156,10 +158,18 @@ void check(ResolvedRun& run, const RunRequest& r, int rank) {
   if (std::find(output_days.begin(), output_days.end(), days) == output_days.end()) output_days.push_back(days);
   std::sort(output_days.begin(), output_days.end());
   output_days.erase(std::unique(output_days.begin(), output_days.end()), output_days.end());
+  // Ranks on this machine share its memory.
+  MPI_Comm here;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &here);
+  int ranks_here = 1;
+  MPI_Comm_size(here, &ranks_here);
+  MPI_Comm_free(&here);
+  check_memory(run.settings.simulation.particles, output_days.size(), ranks_here);
   std::string problem;
   if (rank == 0) {
     try {
       format::check_writable(r.out);
+      format::remove_stale_partials(r.out); // of runs killed before they could (SIGKILL)
     } catch (const std::exception& e) {
       problem = e.what();
     }
@@ -328,11 +338,10 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
   sub->add_option("--case", r->case_id, "Case id: W1..W7, GAL, LSB (case-insensitive); required unless --restart");
   sub->add_option("--restart", r->restart,
                   "Continue from this run file's last particle state (bitwise the same as an unsplit run; case "
-                  "and scheme are the file's; --days is the day the run ends)")
-      ->check(CLI::ExistingFile);
-  sub->add_option("--alpha", r->alpha, "Rotation angle alpha [rad] (W1, W2, W3, LSB), in [0, pi]");
+                  "and scheme are the file's; --days is the day the run ends)");
+  sub->add_option("--alpha", r->alpha, "Rotation angle alpha [rad] (W1, W2, W3, LSB), in [0, pi]")->type_name("FLOAT");
   sub->add_flag("--perturbed", r->perturbed, "Perturbed variant (GAL)");
-  sub->add_option("--days", r->days, "Simulated days (default: the case's run length)");
+  sub->add_option("--days", r->days, "Simulated days, in (0, 1e4] (default: the case's run length)")->type_name("FLOAT");
   sub->add_option("--out,-o", r->out, "Output run file (written atomically)")->required();
   sub->add_option("--output-days", r->output_days, "Comma-separated output days (default: the case's)");
   // The option table: every setting's option, its help and its default.

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace sphsw;
 
 TEST(RunSettings, NamesAndRangesAreChecked) {
@@ -25,8 +27,20 @@ TEST(RunSettings, NamesAndRangesAreChecked) {
     find_setting_option("particles")->set(s, 100.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "--particles must be >= 642, got 100");
+    // The range has an upper bound since issue 13 (1e9, run_settings.cpp).
+    EXPECT_STREQ(e.what(), "--particles must lie in [642, 1e+09], got 100");
   }
+  // Issue 13, defect 6: every number option rejects NaN, infinities and
+  // values outside its range, the contact repulsion's included.
+  for (const auto& o : setting_options()) {
+    if (o.is_name) continue;
+    for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, -5.0, 1e300})
+      EXPECT_THROW(o.set(s, bad), std::invalid_argument) << "--" << o.name << " " << bad;
+  }
+  EXPECT_THROW(find_setting_option("contact-radius")->parse("nan x"), std::invalid_argument);
+  EXPECT_THROW(parse_number("days", "1e400"), std::invalid_argument);
+  EXPECT_THROW(parse_number("days", "0", run_ranges::days), std::invalid_argument);
+  EXPECT_EQ(parse_number("days", "2.5", run_ranges::days), 2.5);
   SimulationSettings bad;
   bad.scheme.skin = 2;
   EXPECT_THROW(check_settings(bad), std::invalid_argument);

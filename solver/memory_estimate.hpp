@@ -1,0 +1,28 @@
+// The memory a run needs, estimated before it starts, so that a particle
+// count too large for the machine is a clear error at once rather than a
+// bad_alloc (or the kernel's OOM killer) minutes into the particle set.
+#pragma once
+
+#include <cstddef>
+
+namespace sphsw {
+
+// Bytes one rank needs for N particles. Measured peak resident sets of
+// `sphsw run --case W2 --days 0.01`, one rank (Release, 653d6e1): 45 MB at
+// N = 2562, 59 MB at 10242, 118 MB at 40962, i.e. 1.94 kB per particle
+// above about 39 MB. Every rank holds the whole particle set while it is
+// built (simulation.hpp: replicated, then distributed), so each rank is
+// charged for all N. The estimate takes 2.5 kB per particle (a margin of
+// 30 % for other cases and kernels) plus, on the root rank, what the
+// recorder keeps per output time: 9 numbers per particle and 5 fields on
+// the 360 x 180 grid.
+double estimated_bytes_per_rank(std::size_t particles, std::size_t output_times);
+
+// MemAvailable of /proc/meminfo in bytes; 0 where it cannot be read.
+double available_memory_bytes();
+
+// Throws std::invalid_argument naming --particles when 'ranks_here' ranks
+// of N particles would need more than this machine's available memory.
+void check_memory(std::size_t particles, std::size_t output_times, int ranks_here);
+
+} // namespace sphsw
