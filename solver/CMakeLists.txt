@@ -17,7 +17,8 @@ add_library(sphsw_solver STATIC
   restart_file.cpp
   run_settings.cpp
   run_driver.cpp
-  memory_estimate.cpp)
+  memory_estimate.cpp
+  stability_check.cpp)
 target_include_directories(sphsw_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sphsw_solver PUBLIC sphsw_cases sphsw_format Eigen3::Eigen MPI::MPI_C)
 

@@ -25,7 +25,18 @@ RunRecorder::RunRecorder(const Simulation& sim)
 void RunRecorder::record_output(const Simulation& sim) {
   // Every particle, gathered on the root rank in global-id order, so the
   // fields and the snapshot do not depend on the decomposition.
-  ParticleSnapshot all = sim.snapshot(0);
+  record_snapshot(sim.snapshot(0), sim);
+}
+
+RunRecorder RunRecorder::up_to(const ParticleSnapshot& state, std::size_t diagnostics_rows,
+                               const Simulation& sim) const {
+  RunRecorder r = *this;
+  if (r.diagnostics_.size() > diagnostics_rows) r.diagnostics_.resize(diagnostics_rows);
+  r.record_snapshot(state, sim);
+  return r;
+}
+
+void RunRecorder::record_snapshot(ParticleSnapshot all, const Simulation& sim) {
   root_ = sim.rank() == 0;
   if (!root_) return;
   Particles p;
@@ -38,7 +49,7 @@ void RunRecorder::record_output(const Simulation& sim) {
   const GridFields f = interpolate_to_grid(p, all.zeta, sim.kernel(), earth::radius, grid_,
                                            all.volume.empty() ? nullptr : &all.volume);
   if (all.zeta.empty()) sim_has_no_vorticity_ = true;
-  times_.push_back(sim.time());
+  times_.push_back(all.time);
   h_.insert(h_.end(), f.h.begin(), f.h.end());
   u_.insert(u_.end(), f.u.begin(), f.u.end());
   v_.insert(v_.end(), f.v.begin(), f.v.end());

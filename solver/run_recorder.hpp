@@ -18,6 +18,16 @@ public:
 
   void record_output(const Simulation& sim);            // at an output time (collective)
   void record_diagnostics(const DiagnosticRecord& d);   // at a diagnostic step
+  // An output of a state taken before (root rank: every particle; elsewhere
+  // empty, and nothing is recorded); record_output is this of sim.snapshot().
+  void record_snapshot(ParticleSnapshot all, const Simulation& sim);
+
+  // This record up to a state that is not an output time (a checkpoint,
+  // the last good state of a blown-up run): its first 'diagnostics_rows'
+  // rows, then 'state' as its last time, so that the file it writes is a
+  // run file whose last particle time is 'state' (sphsw run --restart).
+  RunRecorder up_to(const ParticleSnapshot& state, std::size_t diagnostics_rows, const Simulation& sim) const;
+  std::size_t outputs() const { return times_.size(); }
 
   const std::vector<DiagnosticRecord>& diagnostics() const { return diagnostics_; }
 

@@ -12,6 +12,7 @@
 #include "solver/memory_estimate.hpp"
 #include "solver/restart_file.hpp"
 #include "solver/run_driver.hpp"
+#include "solver/stability_check.hpp"
 #include "solver/run_settings.hpp"
 
 #include <mpi.h>
@@ -235,13 +236,16 @@ struct RunOutcome {
   RunSummary summary;
   InitialisationReport init;
   double end_day = 0;
+  long first_step = 0; // the simulation's step count where this run began
 };
 
 // The simulation from its initial state (or the restart's) to the last
-// output day, with progress on stderr.
-RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk, const std::string& restart) {
-  RunOutcome out;
+// output day, with progress on stderr. 'out' has the initialisation's
+// report even when the run throws (RunUnstable: it blew up).
+void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk, const std::string& restart,
+             RunOutcome& out) {
   out.init = run.restart ? sim.initialise(run.restart->state) : sim.initialise();
+  out.first_step = sim.steps();
   if (run.restart) run.restart->state = ParticleSnapshot{}; // the particles are the simulation's now
   const SimulationSettings& s = run.settings.simulation;
   if (talk && run.restart)
@@ -273,9 +277,8 @@ RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, boo
                    steps, rate, format_duration(eta_s).c_str());
     }
   };
-  out.summary = drive(sim, recorder, schedule, progress);
   out.end_day = end / earth::day;
-  return out;
+  out.summary = drive(sim, recorder, schedule, progress);
 }
 
 // The run file's attributes (docs/file_contract.md, "Run files").
@@ -301,6 +304,42 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   return a;
 }
 
+// Exit status of a run that blew up (README, docs/solver.md).
+constexpr int exit_unstable = 3;
+
+// A run that failed the stability check: nothing at --out (it is written
+// only at the end), the last state that passed the check in
+// OUT.last-good.nc (a run file with completed = 0, usable with --restart),
+// one line naming the step, day, particle and quantity, exit 3.
+int report_blow_up(const RunUnstable& e, const ResolvedRun& run, const Simulation& sim, const RunRecorder& recorder,
+                   RunOutcome& out, const RunRequest& r, format::Provenance& provenance, bool talk) {
+  const std::string last_good = r.out + ".last-good.nc";
+  std::string where = "; no state passed the check, nothing written";
+  if (e.has_last_good) {
+    const RunRecorder kept = recorder.up_to(e.last_good, e.last_good_diagnostics, sim);
+    int rank = sim.rank();
+    // The root holds the state; every rank agrees on its step and time.
+    double figures[2] = {static_cast<double>(e.last_good.steps), e.last_good.time};
+    MPI_Bcast(figures, 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    out.summary.steps = static_cast<long>(figures[0]) - out.first_step;
+    out.end_day = figures[1] / earth::day;
+    format::Attributes a = record(run, sim, out, r.restart);
+    a.numbers["completed"] = 0;
+    a.text["incomplete"] = "the run blew up at " + e.instability.text() +
+                           "; this is the last state that passed the stability check";
+    in_collective_phase() = false;
+    provenance.add_to(a);
+    kept.write(last_good, a, out.summary.steps);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "; the last good state (step %ld, day %.6g) is in ", static_cast<long>(figures[0]),
+                  figures[1] / earth::day);
+    where = buf + last_good + " (usable with --restart); nothing written to " + r.out;
+  }
+  if (talk && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n"); // ends the progress line
+  if (sim.rank() == 0) std::fprintf(stderr, "sphsw: unstable: %s%s\n", e.instability.text().c_str(), where.c_str());
+  return exit_unstable;
+}
+
 int run(const RunRequest& r, int argc, const char* const* argv) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -315,7 +354,12 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
   Simulation sim(*run.test_case, s);
   RunRecorder recorder(sim);
   const bool talk = !r.quiet && rank == 0;
-  const RunOutcome out = execute(run, sim, recorder, talk, r.restart);
+  RunOutcome out;
+  try {
+    execute(run, sim, recorder, talk, r.restart, out);
+  } catch (const RunUnstable& e) {
+    return report_blow_up(e, run, sim, recorder, out, r, provenance, talk);
+  }
 
   format::Attributes a = record(run, sim, out, r.restart);
   add_parallel_figures(sim, out.summary, a, talk);
@@ -356,6 +400,10 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
     table.emplace_back(o.name, opt);
   }
   sub->add_flag("--quiet,-q", r->quiet, "No progress output");
+  sub->footer("Exit status: 0 done (the run file is at --out); 2 bad input or a failed write (one line on stderr, "
+              "nothing written); 3 unstable: a step failed the stability check (non-finite state, depth <= 0, a "
+              "particle off the sphere, or the step's Courant number beyond 2 x --cfl); the last good state is in "
+              "OUT.last-good.nc (usable with --restart) and nothing is written to --out.");
   return [r, texts, table, argc, argv] {
     for (const auto& [name, opt] : table)
       if (opt->count() > 0) r->given[name] = texts->at(name);

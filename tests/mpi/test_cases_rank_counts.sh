@@ -34,15 +34,19 @@ for args in "${variants[@]}"; do
   fi
 done
 # A run that becomes unstable (GAL with no viscosity, eta 0.8 and CFL 2
-# blows up before day 1) ends the whole job with a non-zero exit and no
-# output, instead of leaving ranks waiting in a collective.
-rm -f "$work/unstable.nc"
-if timeout 300 "$mpiexec" --oversubscribe -n 2 "$sphsw" run --case GAL --perturbed --particles 642 --cfl 2 \
-     --viscosity 0 --eta 0.8 --days 6 -q --out "$work/unstable.nc" > "$work/unstable.log" 2>&1; then
-  echo "FAIL unstable run on 2 ranks exited 0"; status=1
-elif [ -e "$work/unstable.nc" ] || ! grep -q "became unstable" "$work/unstable.log"; then
-  echo "FAIL unstable run on 2 ranks: output left or no message"; cat "$work/unstable.log"; status=1
+# blows up before day 1) ends the whole job with exit 3 (unstable), no
+# output and its last good state, instead of leaving ranks waiting in a
+# collective.
+rm -f "$work/unstable.nc" "$work/unstable.nc.last-good.nc"
+timeout 300 "$mpiexec" --oversubscribe -n 2 "$sphsw" run --case GAL --perturbed --particles 642 --cfl 2 \
+     --viscosity 0 --eta 0.8 --days 6 -q --out "$work/unstable.nc" > "$work/unstable.log" 2>&1
+rc=$?
+if [ "$rc" -ne 3 ]; then
+  echo "FAIL unstable run on 2 ranks exited $rc, not 3"; cat "$work/unstable.log"; status=1
+elif [ -e "$work/unstable.nc" ] || [ ! -f "$work/unstable.nc.last-good.nc" ] ||
+     ! grep -q "sphsw: unstable: step" "$work/unstable.log"; then
+  echo "FAIL unstable run on 2 ranks: output left, no last good state or no message"; cat "$work/unstable.log"; status=1
 else
-  echo "ok   an unstable run on 2 ranks ends the job: $(grep -m1 'error' "$work/unstable.log")"
+  echo "ok   an unstable run on 2 ranks ends the job: $(grep -m1 'unstable' "$work/unstable.log")"
 fi
 exit $status

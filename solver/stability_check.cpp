@@ -1,0 +1,95 @@
+#include "solver/stability_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+namespace sphsw {
+
+std::string Instability::text() const {
+  char line[512];
+  std::snprintf(line, sizeof line, "step %ld, day %.6g: particle %lld: %s = %.6g (%s)", step, day, particle,
+                quantity.c_str(), value, rule.c_str());
+  return line;
+}
+
+namespace {
+
+// The kinds of failure, in the order they are reported.
+enum Kind { not_finite = 0, depth_not_positive = 1, off_sphere = 2, courant_excess = 3, none = 4 };
+
+struct Candidate {
+  double kind = none, id = 0, value = 0, quantity = 0; // quantity: index into the names below
+  double fastest_id = -1, fastest = -1;                // the fastest particle (Courant excess)
+};
+
+const char* const quantity_names[] = {"position x", "position y", "position z", "velocity u", "velocity v",
+                                      "velocity w", "depth h",    "mass m",     "|X| - a [m]"};
+
+} // namespace
+
+std::optional<Instability> find_instability(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  const bool momentum = sim.test_case().terms().momentum;
+  const double a = earth::radius, g = earth::gravity;
+  Candidate mine;
+  auto offer = [&](Kind kind, std::size_t i, int quantity, double value) {
+    const double id = static_cast<double>(p.id[i]);
+    if (kind < mine.kind || (kind == mine.kind && id < mine.id)) mine = {double(kind), id, value, double(quantity),
+                                                                        mine.fastest_id, mine.fastest};
+  };
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const double values[] = {p.x[i], p.y[i], p.z[i], p.u[i], p.v[i], p.w[i], p.h[i], p.m[i]};
+    for (int k = 0; k < 8; ++k)
+      if (!std::isfinite(values[k])) offer(not_finite, i, k, values[k]);
+    if (momentum && !(p.h[i] > 0)) offer(depth_not_positive, i, 6, p.h[i]);
+    // The drift keeps |X| = a to round-off: 1e-9 relative (6 mm) is far
+    // above that and far below any real displacement.
+    const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
+    if (std::isfinite(r) && !(std::abs(r / a - 1) <= 1e-9)) offer(off_sphere, i, 8, r - a);
+    const double speed = std::sqrt(g * std::max(p.h[i], 0.0)) + p.velocity(i).norm();
+    if (speed > mine.fastest) {
+      mine.fastest = speed;
+      mine.fastest_id = static_cast<double>(p.id[i]);
+    }
+  }
+  const double courant = sim.last_cfl(), target = sim.settings().cfl;
+  const bool excess = momentum && sim.steps() > 0 && !(courant <= courant_growth_limit * target);
+  if (excess && mine.kind == none) mine.kind = courant_excess;
+  // Every rank's candidate to every rank: the same choice everywhere.
+  const int ranks = sim.ranks();
+  std::vector<Candidate> all(static_cast<std::size_t>(ranks));
+  static_assert(sizeof(Candidate) == 6 * sizeof(double));
+  MPI_Allgather(&mine, 6, MPI_DOUBLE, all.data(), 6, MPI_DOUBLE, sim.settings().communicator);
+  const Candidate* worst = &all[0];
+  for (const auto& c : all)
+    if (c.kind < worst->kind || (c.kind == worst->kind && c.id < worst->id)) worst = &c;
+  if (worst->kind == none) return std::nullopt;
+  Instability x;
+  x.step = sim.steps();
+  x.day = sim.time() / earth::day;
+  if (worst->kind == courant_excess) {
+    const Candidate* fastest = &all[0];
+    for (const auto& c : all)
+      if (c.fastest > fastest->fastest) fastest = &c;
+    x.particle = static_cast<long long>(fastest->fastest_id);
+    x.quantity = "Courant number of the step (fastest particle)";
+    x.value = courant;
+    char rule[160];
+    std::snprintf(rule, sizeof rule, "must stay below %g x --cfl %g: a force the step does not resolve",
+                  courant_growth_limit, target);
+    x.rule = rule;
+    return x;
+  }
+  x.particle = static_cast<long long>(worst->id);
+  x.quantity = quantity_names[static_cast<int>(worst->quantity)];
+  x.value = worst->value;
+  x.rule = worst->kind == not_finite           ? "must be finite"
+           : worst->kind == depth_not_positive ? "must be > 0"
+                                               : "must be 0: the particle left the sphere";
+  return x;
+}
+
+} // namespace sphsw
