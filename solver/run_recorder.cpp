@@ -139,4 +139,78 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
   format::write_field_file(path, file);
 }
 
+void RunRecorder::restore(const std::string& path, std::size_t outputs, int rank) {
+  root_ = rank == 0;
+  if (!root_) return;
+  int ncid = -1;
+  auto where = [&](const std::string& what) { return "cannot resume from '" + path + "': " + what; };
+  try {
+    nc_check(nc_open(path.c_str(), NC_NOWRITE, &ncid), "opening");
+    auto var = [&](int g, const char* name, bool required) {
+      int v = -1;
+      if (nc_inq_varid(g, name, &v) != NC_NOERR && required) throw std::runtime_error(std::string("no variable ") + name);
+      return v;
+    };
+    auto read = [&](int g, int v, std::size_t t0, std::size_t nt, std::size_t width) {
+      std::vector<double> out(nt * width);
+      const std::size_t start[3] = {t0, 0, 0}, count[3] = {nt, grid_.nlat(), grid_.nlon()};
+      if (nt * width) nc_check(nc_get_vara_double(g, v, start, count, out.data()), "reading");
+      return out;
+    };
+    times_ = read(ncid, var(ncid, "time", true), 0, outputs, 1);
+    for (auto [name, field] : {std::pair{"h", &h_}, {"u", &u_}, {"v", &v_}, {"zeta", &zeta_}}) {
+      const int v = var(ncid, name, std::string(name) != "zeta");
+      if (v < 0) { sim_has_no_vorticity_ = true; continue; }
+      *field = read(ncid, v, 0, outputs, grid_.size());
+    }
+    int gp, gd, dim;
+    std::size_t n = 0, rows = 0;
+    nc_check(nc_inq_grp_ncid(ncid, "particles", &gp), "group particles");
+    nc_check(nc_inq_dimid(gp, "particle", &dim), "particles/particle");
+    nc_check(nc_inq_dimlen(gp, dim, &n), "particles/particle");
+    snapshots_.clear();
+    const char* names[] = {"x", "y", "z", "u", "v", "w", "h", "m"};
+    std::vector<double> ParticleSnapshot::*fields[] = {&ParticleSnapshot::x, &ParticleSnapshot::y, &ParticleSnapshot::z,
+                                                       &ParticleSnapshot::u, &ParticleSnapshot::v, &ParticleSnapshot::w,
+                                                       &ParticleSnapshot::h, &ParticleSnapshot::m};
+    for (std::size_t t = 0; t < outputs; ++t) {
+      ParticleSnapshot s;
+      s.time = times_[t];
+      const std::size_t start[2] = {t, 0}, count[2] = {1, n};
+      std::vector<long long> id(n);
+      nc_check(nc_get_vara_longlong(gp, var(gp, "id", true), start, count, id.data()), "particles/id");
+      s.id.assign(id.begin(), id.end());
+      for (int k = 0; k < 8; ++k) {
+        auto& column = s.*fields[k];
+        column.resize(n);
+        nc_check(nc_get_vara_double(gp, var(gp, names[k], true), start, count, column.data()), "particles");
+      }
+      snapshots_.push_back(std::move(s));
+    }
+    nc_check(nc_inq_grp_ncid(ncid, "diagnostics", &gd), "group diagnostics");
+    nc_check(nc_inq_dimid(gd, "step", &dim), "diagnostics/step");
+    nc_check(nc_inq_dimlen(gd, dim, &rows), "diagnostics/step");
+    diagnostics_.assign(rows, DiagnosticRecord{});
+    auto column = [&](const char* name) {
+      std::vector<double> out(rows);
+      if (rows) nc_check(nc_get_var_double(gd, var(gd, name, true), out.data()), std::string("diagnostics/") + name);
+      return out;
+    };
+    const auto time = column("time"), mass = column("mass"), energy = column("energy"),
+               enstrophy = column("enstrophy"), lx = column("angular_momentum_x"), ly = column("angular_momentum_y"),
+               lz = column("angular_momentum_z"), hmin = column("h_min"), hmax = column("h_max"),
+               cfl = column("cfl_max"), wall = column("wall_seconds");
+    for (std::size_t k = 0; k < rows; ++k) {
+      auto& d = diagnostics_[k];
+      d.time = time[k]; d.mass = mass[k]; d.energy = energy[k]; d.enstrophy = enstrophy[k];
+      d.angular_momentum = Vec3(lx[k], ly[k], lz[k]);
+      d.h_min = hmin[k]; d.h_max = hmax[k]; d.cfl_max = cfl[k]; d.wall_seconds = wall[k];
+    }
+    nc_close(ncid);
+  } catch (const std::exception& e) {
+    if (ncid >= 0) nc_close(ncid);
+    throw std::runtime_error(where(e.what()));
+  }
+}
+
 } // namespace sphsw

@@ -29,6 +29,12 @@ public:
   RunRecorder up_to(const ParticleSnapshot& state, std::size_t diagnostics_rows, const Simulation& sim) const;
   std::size_t outputs() const { return times_.size(); }
 
+  // A resumed run's record: the first 'outputs' time levels (fields and
+  // particles) and every diagnostics row of a checkpoint this recorder's
+  // up_to() wrote (on the root rank; the others keep nothing). Bitwise the
+  // values recorded before it. Throws std::runtime_error naming the file.
+  void restore(const std::string& checkpoint, std::size_t outputs, int rank);
+
   const std::vector<DiagnosticRecord>& diagnostics() const { return diagnostics_; }
 
   // Writes atomically (on the root rank; the others hold nothing to write);

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -60,6 +61,8 @@ namespace {
 struct RunRequest {
   std::string case_id, out, output_days, restart;
   std::string alpha, days; // numbers, parsed and checked by parse_number (run_settings.hpp)
+  std::string checkpoint_every; // days
+  bool resume = false;
   bool perturbed = false, quiet = false;
   std::map<std::string, std::string> given;
 };
@@ -72,6 +75,9 @@ struct ResolvedRun {
   double start_day = 0, days = 0;
   std::vector<double> output_days;
   std::string catalog_note; // the catalog's [solver] settings applied, if any
+  double checkpoint_every = 0; // days; 0: none
+  std::string checkpoint;      // OUT.checkpoint
+  std::optional<RestartFile> resume; // the checkpoint a --resume continues
 };
 
 // A restarted run continues the same run: its case and variant come from the
@@ -133,6 +139,9 @@ ResolvedRun resolve(const RunRequest& r) {
   for (const auto& [name, value] : given) find_setting_option(name)->set(run.settings, value);
 
   run.days = !r.days.empty() ? parse_number("days", r.days, run_ranges::days) : run.test_case->default_days();
+  if (!r.checkpoint_every.empty())
+    run.checkpoint_every = parse_number("checkpoint-every", r.checkpoint_every, run_ranges::checkpoint_every);
+  run.checkpoint = r.out + ".checkpoint";
   if (!r.output_days.empty()) {
     run.output_days = parse_number_list(r.output_days, "--output-days");
   } else {
@@ -140,6 +149,49 @@ ResolvedRun resolve(const RunRequest& r) {
       if (d < run.days && d > run.start_day) run.output_days.push_back(d);
   }
   return run;
+}
+
+// What a checkpoint must have been made by for --resume to continue it:
+// the case and its parameters, every option of the table, the run length,
+// the output days, the restart it began from and the checkpoint interval,
+// as "key=value" lines (not the rank count: runs are bitwise the same at
+// any).
+std::string run_identity(const ResolvedRun& run, const RunRequest& r) {
+  auto number = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return std::string(buf);
+  };
+  std::string id = "case=" + run.test_case->id() + "\n";
+  for (const auto& [k, v] : run.test_case->parameters()) id += k + "=" + number(v) + "\n";
+  for (const auto& o : setting_options()) id += o.name + "=" + o.text(run.settings) + "\n";
+  id += "days=" + number(run.days) + "\noutput-days=";
+  for (double d : run.output_days) id += number(d) + ",";
+  id += "\nrestart=" + r.restart + "\ncheckpoint-every=" + number(run.checkpoint_every) + "\n";
+  return id;
+}
+
+// --resume: the checkpoint, if there is one, checked against this command.
+void load_checkpoint(ResolvedRun& run, const RunRequest& r) {
+  if (!r.resume || !std::filesystem::exists(run.checkpoint)) return;
+  RestartFile cp = read_restart(run.checkpoint);
+  const auto made_by = cp.attributes.text.find("checkpoint_of");
+  if (made_by == cp.attributes.text.end())
+    throw std::invalid_argument("--resume: '" + run.checkpoint + "' is not a checkpoint of sphsw run");
+  const std::string mine = run_identity(run, r);
+  if (made_by->second != mine) {
+    // Name the first option that differs.
+    std::istringstream a(made_by->second), b(mine);
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}
+    throw std::invalid_argument("--resume: '" + run.checkpoint + "' was made with other options (" + la +
+                                " there, " + lb + " here); run without --resume to start again");
+  }
+  check_restart_state(cp.state, earth::radius, run.test_case->terms().momentum, run.checkpoint);
+  for (const char* key : {"checkpoint_outputs", "checkpoint_first_step", "checkpoint_start_time"})
+    if (!cp.attributes.numbers.count(key))
+      throw std::invalid_argument("--resume: '" + run.checkpoint + "' has no attribute " + key);
+  run.resume = std::move(cp);
 }
 
 // The checks before anything is computed: run length, output days, and that
@@ -166,6 +218,7 @@ void check(ResolvedRun& run, const RunRequest& r, int rank) {
   MPI_Comm_size(here, &ranks_here);
   MPI_Comm_free(&here);
   check_memory(run.settings.simulation.particles, output_days.size(), ranks_here);
+  load_checkpoint(run, r);
   std::string problem;
   if (rank == 0) {
     try {
@@ -236,19 +289,43 @@ struct RunOutcome {
   RunSummary summary;
   InitialisationReport init;
   double end_day = 0;
-  long first_step = 0; // the simulation's step count where this run began
+  long first_step = 0;    // the simulation's step count where this run began
+  double start_time = 0;  // [s], where it began (a resumed run: the original's)
 };
 
 // The simulation from its initial state (or the restart's) to the last
 // output day, with progress on stderr. 'out' has the initialisation's
 // report even when the run throws (RunUnstable: it blew up).
 void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk, const std::string& restart,
-             RunOutcome& out) {
-  out.init = run.restart ? sim.initialise(run.restart->state) : sim.initialise();
-  out.first_step = sim.steps();
+             RunOutcome& out, const CheckpointCallback& checkpoint) {
+  RunSchedule schedule;
+  if (run.resume) {
+    // A resumed run: the checkpoint's state, its outputs and diagnostics so
+    // far, and the figures of the run's start (its initialisation report).
+    const auto& n = run.resume->attributes.numbers;
+    out.init = sim.initialise(run.resume->state);
+    out.init.mass_fit.max_relative_error = n.count("mass_fit_depth_error") ? n.at("mass_fit_depth_error") : 0;
+    if (n.count("mean_neighbours")) out.init.mean_neighbours = n.at("mean_neighbours");
+    recorder.restore(run.checkpoint, static_cast<std::size_t>(n.at("checkpoint_outputs")), sim.rank());
+    schedule.resumed = true;
+    schedule.first_step = static_cast<long>(n.at("checkpoint_first_step"));
+    schedule.start_time = n.at("checkpoint_start_time");
+    out.first_step = schedule.first_step;
+    out.start_time = schedule.start_time;
+    if (talk)
+      std::fprintf(stderr, "sphsw: resuming %s at day %g (step %ld)\n", run.checkpoint.c_str(),
+                   sim.time() / earth::day, sim.steps());
+    run.resume->state = ParticleSnapshot{};
+    if (run.restart) run.restart->state = ParticleSnapshot{};
+  } else {
+    out.init = run.restart ? sim.initialise(run.restart->state) : sim.initialise();
+    out.first_step = sim.steps();
+    schedule.start_time = out.start_time = sim.time();
+    schedule.first_step = sim.steps();
+  }
   if (run.restart) run.restart->state = ParticleSnapshot{}; // the particles are the simulation's now
   const SimulationSettings& s = run.settings.simulation;
-  if (talk && run.restart)
+  if (talk && run.restart && !run.resume)
     std::fprintf(stderr, "sphsw: restart from %s at day %g (step %ld)\n", restart.c_str(), run.start_day, sim.steps());
   if (talk) {
     std::fprintf(stderr,
@@ -258,9 +335,9 @@ void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk
                  out.init.smoothing_length / 1e3, out.init.mean_neighbours, out.init.point_quality.ratio(),
                  out.init.mass_fit.iterations, out.init.mass_fit.max_relative_error, sim.ranks());
   }
-  RunSchedule schedule;
   for (double d : run.output_days) schedule.output_times.push_back(d * earth::day);
   schedule.diagnostics_every = run.settings.diagnostics_every;
+  schedule.checkpoint_every = run.checkpoint_every * earth::day;
   const bool terminal = ::isatty(STDERR_FILENO) && talk;
   const double end = schedule.output_times.back();
   const double t_start = sim.time();
@@ -278,7 +355,7 @@ void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk
     }
   };
   out.end_day = end / earth::day;
-  out.summary = drive(sim, recorder, schedule, progress);
+  out.summary = drive(sim, recorder, schedule, progress, checkpoint);
 }
 
 // The run file's attributes (docs/file_contract.md, "Run files").
@@ -297,6 +374,7 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
     a.numbers["restart_day"] = run.start_day;
   }
   if (!run.catalog_note.empty()) a.text["catalog_solver_settings"] = run.catalog_note;
+  if (run.resume) a.text["resumed_from"] = run.checkpoint; // after a kill: the same run, bitwise
   a.numbers["time_step"] = out.summary.mean_time_step;
   a.numbers["mass_fit_depth_error"] = out.init.mass_fit.max_relative_error;
   format::add_run_end(a, out.end_day, out.summary.steps);
@@ -355,8 +433,30 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
   RunRecorder recorder(sim);
   const bool talk = !r.quiet && rank == 0;
   RunOutcome out;
+  // A checkpoint is a run file (restart format) of the outputs so far and
+  // the current state as its last time, written atomically; --resume of the
+  // same command continues it.
+  const std::string identity = run_identity(run, r);
+  CheckpointCallback checkpoint;
+  if (run.checkpoint_every > 0)
+    checkpoint = [&](const ParticleSnapshot& state) {
+      const std::size_t outputs = recorder.outputs();
+      const RunRecorder kept = recorder.up_to(state, recorder.diagnostics().size(), sim);
+      RunOutcome now = out;
+      now.summary.steps = state.steps - out.first_step;
+      now.end_day = state.time / earth::day;
+      format::Attributes a = record(run, sim, now, r.restart);
+      a.numbers["completed"] = 0;
+      a.text["incomplete"] = "checkpoint at step " + std::to_string(state.steps) + ", day " +
+                             std::to_string(state.time / earth::day) + " (sphsw run ... --resume continues it)";
+      a.text["checkpoint_of"] = identity;
+      a.numbers["checkpoint_outputs"] = static_cast<double>(outputs);
+      a.numbers["checkpoint_first_step"] = static_cast<double>(out.first_step);
+      a.numbers["checkpoint_start_time"] = out.start_time;
+      kept.write(run.checkpoint, a, now.summary.steps);
+    };
   try {
-    execute(run, sim, recorder, talk, r.restart, out);
+    execute(run, sim, recorder, talk, r.restart, out, checkpoint);
   } catch (const RunUnstable& e) {
     return report_blow_up(e, run, sim, recorder, out, r, provenance, talk);
   }
@@ -366,6 +466,7 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
   in_collective_phase() = false; // the root writes alone from here
   provenance.add_to(a);
   recorder.write(r.out, a, out.summary.steps);
+  if (rank == 0 && run.checkpoint_every > 0) std::remove(run.checkpoint.c_str()); // the run is whole now
   if (talk)
     std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step per rank)\n", r.out.c_str(),
                  out.summary.steps, out.summary.wall_seconds,
@@ -399,6 +500,13 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
                     ->type_name(o.is_name ? "NAME" : (o.range.whole ? "INT" : "FLOAT"));
     table.emplace_back(o.name, opt);
   }
+  sub->add_option("--checkpoint-every", r->checkpoint_every,
+                  "Write the state every DAYS of simulated time to OUT.checkpoint (atomically; removed when the run "
+                  "completes), in (0, 1e4]")
+      ->type_name("DAYS");
+  sub->add_flag("--resume", r->resume,
+                "Continue from OUT.checkpoint if there is one (it must be of this same command); the finished file "
+                "is bitwise the uninterrupted run's");
   sub->add_flag("--quiet,-q", r->quiet, "No progress output");
   sub->footer("Exit status: 0 done (the run file is at --out); 2 bad input or a failed write (one line on stderr, "
               "nothing written); 3 unstable: a step failed the stability check (non-finite state, depth <= 0, a "

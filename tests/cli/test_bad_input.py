@@ -30,7 +30,7 @@ NOT_A_NUMBER = "is not a number"
 # huge values fall outside each option's range (solver/run_settings.cpp).
 RANGE = r"must (lie in|be >=)"
 TABLE_OPTIONS = ["particles", "eta", "viscosity", "viscosity-beta", "contact-radius", "contact-strength", "cfl",
-                 "skin", "diagnostics-every", "rebalance-every", "days"]
+                 "skin", "diagnostics-every", "rebalance-every", "days", "checkpoint-every"]
 BAD = {"nan": NOT_FINITE, "inf": NOT_FINITE, "-inf": NOT_FINITE, "-5": RANGE, "1e300": RANGE,
        "abc": NOT_A_NUMBER, "1.5x": NOT_A_NUMBER, "1e400": "out of the range of a double"}
 RUN_ROWS = [(f"run --{o} {v}", [f"--{o}={v}"], 2, f"--{o}.*{m}" if m != RANGE else f"--{o} {m}")

@@ -1,0 +1,98 @@
+"""Checkpoints (issue 13): `sphsw run ... --checkpoint-every DAYS` writes the
+state (a run file in the restart format: the outputs so far and the state
+as its last time) atomically to OUT.checkpoint; after kill -9 the same
+command with --resume continues from it, and the finished file is bitwise
+the uninterrupted run's (fields, particles, restart group, diagnostics; not
+the wall-clock column, not the attributes: provenance). --resume refuses a
+checkpoint of other options."""
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import ROOT
+
+netCDF4 = pytest.importorskip("netCDF4")
+
+# 2562 particles to day 3: about 200 steps, a few seconds, so that kill -9
+# lands in the middle of the run.
+BASE = ["run", "--case", "W2", "--particles", "2562", "--days", "3", "--output-days", "1,2,3", "-q"]
+
+
+def bitwise(a, b):
+    p = subprocess.run([sys.executable, "-m", "validate", "bitwise", str(a), str(b), "--ignore-attributes",
+                        "--skip-variable", "diagnostics/wall_seconds"], cwd=ROOT, capture_output=True, text=True)
+    return p.returncode, p.stdout[-2000:] + p.stderr
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(sphsw, tmp_path_factory):
+    out = tmp_path_factory.mktemp("whole") / "whole.nc"
+    subprocess.run([sphsw] + BASE + ["--out", str(out)], check=True, timeout=300)
+    return out
+
+
+def killed_run(sphsw, out, every, wait_after_first=0.3):
+    """Starts the run with checkpoints, kill -9s it once a checkpoint exists."""
+    cmd = [sphsw] + BASE + ["--checkpoint-every", every, "--out", str(out)]
+    proc = subprocess.Popen(cmd)
+    checkpoint = out.with_name(out.name + ".checkpoint")
+    deadline = time.time() + 240
+    while not checkpoint.exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.01)
+    time.sleep(wait_after_first)
+    proc.kill()
+    proc.wait()
+    assert proc.returncode == -9, "the run ended before kill -9 could interrupt it"
+    assert checkpoint.exists() and not out.exists()
+    return cmd, checkpoint
+
+
+@pytest.mark.parametrize("every", ["0.25", "1"], ids=["mid-interval", "at output times"])
+def test_kill9_then_resume_is_bitwise(sphsw, uninterrupted, tmp_path, every):
+    out = tmp_path / "run.nc"
+    cmd, checkpoint = killed_run(sphsw, out, every)
+    with netCDF4.Dataset(checkpoint) as ds:
+        assert ds.getncattr("completed") == 0
+        day = float(ds["particles"]["time"][-1]) / 86400
+        assert 0 < day < 3
+    p = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert not checkpoint.exists(), "a finished run removes its checkpoint"
+    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc"]  # no partial of the killed write either
+    with netCDF4.Dataset(out) as ds:
+        assert ds.getncattr("completed") == 1
+        assert ds.getncattr("resumed_from") == str(checkpoint)  # it did resume, not start again
+    status, text = bitwise(uninterrupted, out)
+    assert status == 0, text
+
+
+def test_resume_refuses_other_options(sphsw, good_run, tmp_path):
+    out = tmp_path / "run.nc"
+    cmd, checkpoint = killed_run(sphsw, out, "0.25")
+    before = checkpoint.read_bytes()
+    other = [c if c != "3" else "4" for c in cmd]  # --days 4
+    p = subprocess.run(other + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "was made with other options (days=3 there, days=4 here)" in lines[0], p.stderr
+    assert checkpoint.read_bytes() == before and not out.exists()
+    bad = tmp_path / "not_a_checkpoint.nc"
+    shutil.copy(good_run, bad)
+    shutil.copy(good_run, out.with_name("plain.nc.checkpoint"))  # a run file, but no checkpoint's
+    p = subprocess.run([sphsw] + ["run", "--case", "W2", "--particles", "642", "--days", "0.05", "-q", "--resume",
+                                  "--out", str(tmp_path / "plain.nc")], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and "is not a checkpoint of sphsw run" in p.stderr, p.stderr
+
+
+def test_resume_without_a_checkpoint_starts_the_run(sphsw, uninterrupted, tmp_path):
+    out = tmp_path / "run.nc"
+    p = subprocess.run([sphsw] + BASE + ["--checkpoint-every", "1", "--resume", "--out", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc"]
+    status, text = bitwise(uninterrupted, out)
+    assert status == 0, text
