@@ -9,14 +9,17 @@
 #include "reference/format/field_file.hpp"
 #include "reference/format/provenance.hpp"
 #include "reference/format/run_attributes.hpp"
+#include "solver/memory_estimate.hpp"
 #include "solver/restart_file.hpp"
 #include "solver/run_driver.hpp"
+#include "solver/stability_check.hpp"
 #include "solver/run_settings.hpp"
 
 #include <mpi.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -57,7 +60,9 @@ namespace {
 // name (setting_options()).
 struct RunRequest {
   std::string case_id, out, output_days, restart;
-  std::optional<double> alpha, days;
+  std::string alpha, days; // numbers, parsed and checked by parse_number (run_settings.hpp)
+  std::string checkpoint_every; // days
+  bool resume = false;
   bool perturbed = false, quiet = false;
   std::map<std::string, std::string> given;
 };
@@ -70,6 +75,9 @@ struct ResolvedRun {
   double start_day = 0, days = 0;
   std::vector<double> output_days;
   std::string catalog_note; // the catalog's [solver] settings applied, if any
+  double checkpoint_every = 0; // days; 0: none
+  std::string checkpoint;      // OUT.checkpoint
+  std::optional<RestartFile> resume; // the checkpoint a --resume continues
 };
 
 // A restarted run continues the same run: its case and variant come from the
@@ -96,7 +104,7 @@ CaseOptions case_from_restart(const RunRequest& r, const format::Attributes& a, 
     return std::invalid_argument(std::string("--") + option + " differs from the restart file's value; a restarted "
                                  "run keeps the case and scheme of the run it continues");
   };
-  if (r.alpha && r.alpha != o.alpha) throw differs("alpha");
+  if (!r.alpha.empty() && parse_number("alpha", r.alpha, NumberRange{}) != o.alpha) throw differs("alpha");
   if (r.perturbed && o.perturbed != true) throw differs("perturbed");
   return o;
 }
@@ -119,17 +127,21 @@ ResolvedRun resolve(const RunRequest& r) {
   } else if (case_id.empty()) {
     throw std::invalid_argument("--case is required (or --restart RUN.nc)");
   } else {
-    options.alpha = r.alpha;
+    if (!r.alpha.empty()) options.alpha = parse_number("alpha", r.alpha, NumberRange{}); // finite; the case checks its range
     if (r.perturbed) options.perturbed = true;
   }
   run.test_case = make_case(case_id, options);
+  if (run.restart) check_restart_state(run.restart->state, earth::radius, run.test_case->terms().momentum, r.restart);
   // The catalog's per-case solver settings (the [solver] table of its TOML
   // file) replace the solver's defaults, the command line overrides both; a
   // restart has them from its file already.
   if (!run.restart) run.catalog_note = apply_catalog_settings(run.settings, run.test_case->catalog(), given_names);
   for (const auto& [name, value] : given) find_setting_option(name)->set(run.settings, value);
 
-  run.days = r.days ? *r.days : run.test_case->default_days();
+  run.days = !r.days.empty() ? parse_number("days", r.days, run_ranges::days) : run.test_case->default_days();
+  if (!r.checkpoint_every.empty())
+    run.checkpoint_every = parse_number("checkpoint-every", r.checkpoint_every, run_ranges::checkpoint_every);
+  run.checkpoint = r.out + ".checkpoint";
   if (!r.output_days.empty()) {
     run.output_days = parse_number_list(r.output_days, "--output-days");
   } else {
@@ -139,12 +151,55 @@ ResolvedRun resolve(const RunRequest& r) {
   return run;
 }
 
+// What a checkpoint must have been made by for --resume to continue it:
+// the case and its parameters, every option of the table, the run length,
+// the output days, the restart it began from and the checkpoint interval,
+// as "key=value" lines (not the rank count: runs are bitwise the same at
+// any).
+std::string run_identity(const ResolvedRun& run, const RunRequest& r) {
+  auto number = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return std::string(buf);
+  };
+  std::string id = "case=" + run.test_case->id() + "\n";
+  for (const auto& [k, v] : run.test_case->parameters()) id += k + "=" + number(v) + "\n";
+  for (const auto& o : setting_options()) id += o.name + "=" + o.text(run.settings) + "\n";
+  id += "days=" + number(run.days) + "\noutput-days=";
+  for (double d : run.output_days) id += number(d) + ",";
+  id += "\nrestart=" + r.restart + "\ncheckpoint-every=" + number(run.checkpoint_every) + "\n";
+  return id;
+}
+
+// --resume: the checkpoint, if there is one, checked against this command.
+void load_checkpoint(ResolvedRun& run, const RunRequest& r) {
+  if (!r.resume || !std::filesystem::exists(run.checkpoint)) return;
+  RestartFile cp = read_restart(run.checkpoint);
+  const auto made_by = cp.attributes.text.find("checkpoint_of");
+  if (made_by == cp.attributes.text.end())
+    throw std::invalid_argument("--resume: '" + run.checkpoint + "' is not a checkpoint of sphsw run");
+  const std::string mine = run_identity(run, r);
+  if (made_by->second != mine) {
+    // Name the first option that differs.
+    std::istringstream a(made_by->second), b(mine);
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}
+    throw std::invalid_argument("--resume: '" + run.checkpoint + "' was made with other options (" + la +
+                                " there, " + lb + " here); run without --resume to start again");
+  }
+  check_restart_state(cp.state, earth::radius, run.test_case->terms().momentum, run.checkpoint);
+  for (const char* key : {"checkpoint_outputs", "checkpoint_first_step", "checkpoint_start_time"})
+    if (!cp.attributes.numbers.count(key))
+      throw std::invalid_argument("--resume: '" + run.checkpoint + "' has no attribute " + key);
+  run.resume = std::move(cp);
+}
+
 // The checks before anything is computed: run length, output days, and that
 // the output can be written (by the root rank, which writes; every rank
 // learns the verdict).
 void check(ResolvedRun& run, const RunRequest& r, int rank) {
   const double days = run.days;
-  if (!(days > 0) || !std::isfinite(days)) throw std::invalid_argument("--days must be positive");
+  check_number("days", run_ranges::days, days);
   if (run.restart && !(days > run.start_day))
     throw std::invalid_argument("--days (the day the run ends, counted from the case's start) must exceed the "
                                 "restart file's last day " + std::to_string(run.start_day));
@@ -156,10 +211,19 @@ void check(ResolvedRun& run, const RunRequest& r, int rank) {
   if (std::find(output_days.begin(), output_days.end(), days) == output_days.end()) output_days.push_back(days);
   std::sort(output_days.begin(), output_days.end());
   output_days.erase(std::unique(output_days.begin(), output_days.end()), output_days.end());
+  // Ranks on this machine share its memory.
+  MPI_Comm here;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &here);
+  int ranks_here = 1;
+  MPI_Comm_size(here, &ranks_here);
+  MPI_Comm_free(&here);
+  check_memory(run.settings.simulation.particles, output_days.size(), ranks_here);
+  load_checkpoint(run, r);
   std::string problem;
   if (rank == 0) {
     try {
       format::check_writable(r.out);
+      format::remove_stale_partials(r.out); // of runs killed before they could (SIGKILL)
     } catch (const std::exception& e) {
       problem = e.what();
     }
@@ -224,16 +288,43 @@ struct RunOutcome {
   RunSummary summary;
   InitialisationReport init;
   double end_day = 0;
+  long first_step = 0;    // the simulation's step count where this run began
+  double start_time = 0;  // [s], where it began (a resumed run: the original's)
 };
 
 // The simulation from its initial state (or the restart's) to the last
-// output day, with progress on stderr.
-RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk, const std::string& restart) {
-  RunOutcome out;
-  out.init = run.restart ? sim.initialise(run.restart->state) : sim.initialise();
+// output day, with progress on stderr. 'out' has the initialisation's
+// report even when the run throws (RunUnstable: it blew up).
+void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk, const std::string& restart,
+             RunOutcome& out, const CheckpointCallback& checkpoint) {
+  RunSchedule schedule;
+  if (run.resume) {
+    // A resumed run: the checkpoint's state, its outputs and diagnostics so
+    // far, and the figures of the run's start (its initialisation report).
+    const auto& n = run.resume->attributes.numbers;
+    out.init = sim.initialise(run.resume->state);
+    out.init.mass_fit.max_relative_error = n.count("mass_fit_depth_error") ? n.at("mass_fit_depth_error") : 0;
+    if (n.count("mean_neighbours")) out.init.mean_neighbours = n.at("mean_neighbours");
+    recorder.restore(run.checkpoint, static_cast<std::size_t>(n.at("checkpoint_outputs")), sim.rank());
+    schedule.resumed = true;
+    schedule.first_step = static_cast<long>(n.at("checkpoint_first_step"));
+    schedule.start_time = n.at("checkpoint_start_time");
+    out.first_step = schedule.first_step;
+    out.start_time = schedule.start_time;
+    if (talk)
+      std::fprintf(stderr, "sphsw: resuming %s at day %g (step %ld)\n", run.checkpoint.c_str(),
+                   sim.time() / earth::day, sim.steps());
+    run.resume->state = ParticleSnapshot{};
+    if (run.restart) run.restart->state = ParticleSnapshot{};
+  } else {
+    out.init = run.restart ? sim.initialise(run.restart->state) : sim.initialise();
+    out.first_step = sim.steps();
+    schedule.start_time = out.start_time = sim.time();
+    schedule.first_step = sim.steps();
+  }
   if (run.restart) run.restart->state = ParticleSnapshot{}; // the particles are the simulation's now
   const SimulationSettings& s = run.settings.simulation;
-  if (talk && run.restart)
+  if (talk && run.restart && !run.resume)
     std::fprintf(stderr, "sphsw: restart from %s at day %g (step %ld)\n", restart.c_str(), run.start_day, sim.steps());
   if (talk) {
     std::fprintf(stderr,
@@ -243,9 +334,9 @@ RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, boo
                  out.init.smoothing_length / 1e3, out.init.mean_neighbours, out.init.point_quality.ratio(),
                  out.init.mass_fit.iterations, out.init.mass_fit.max_relative_error, sim.ranks());
   }
-  RunSchedule schedule;
   for (double d : run.output_days) schedule.output_times.push_back(d * earth::day);
   schedule.diagnostics_every = run.settings.diagnostics_every;
+  schedule.checkpoint_every = run.checkpoint_every * earth::day;
   const bool terminal = ::isatty(STDERR_FILENO) && talk;
   const double end = schedule.output_times.back();
   const double t_start = sim.time();
@@ -269,9 +360,8 @@ RunOutcome execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, boo
                    steps, rate, format_duration(eta_s).c_str());
     }
   };
-  out.summary = drive(sim, recorder, schedule, progress);
   out.end_day = end / earth::day;
-  return out;
+  out.summary = drive(sim, recorder, schedule, progress, checkpoint);
 }
 
 // The run file's attributes (docs/file_contract.md, "Run files").
@@ -290,11 +380,48 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
     a.numbers["restart_day"] = run.start_day;
   }
   if (!run.catalog_note.empty()) a.text["catalog_solver_settings"] = run.catalog_note;
+  if (run.resume) a.text["resumed_from"] = run.checkpoint; // after a kill: the same run, bitwise
   a.numbers["time_step"] = out.summary.mean_time_step;
   a.numbers["mass_fit_depth_error"] = out.init.mass_fit.max_relative_error;
   format::add_run_end(a, out.end_day, out.summary.steps);
   a.numbers["days"] = out.end_day; // the same as run_days, for readers of files before run_days
   return a;
+}
+
+// Exit status of a run that blew up (README, docs/solver.md).
+constexpr int exit_unstable = 3;
+
+// A run that failed the stability check: nothing at --out (it is written
+// only at the end), the last state that passed the check in
+// OUT.last-good.nc (a run file with completed = 0, usable with --restart),
+// one line naming the step, day, particle and quantity, exit 3.
+int report_blow_up(const RunUnstable& e, const ResolvedRun& run, const Simulation& sim, const RunRecorder& recorder,
+                   RunOutcome& out, const RunRequest& r, format::Provenance& provenance, bool talk) {
+  const std::string last_good = r.out + ".last-good.nc";
+  std::string where = "; no state passed the check, nothing written";
+  if (e.has_last_good) {
+    const RunRecorder kept = recorder.up_to(e.last_good, e.last_good_diagnostics, sim);
+    int rank = sim.rank();
+    // The root holds the state; every rank agrees on its step and time.
+    double figures[2] = {static_cast<double>(e.last_good.steps), e.last_good.time};
+    MPI_Bcast(figures, 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    out.summary.steps = static_cast<long>(figures[0]) - out.first_step;
+    out.end_day = figures[1] / earth::day;
+    format::Attributes a = record(run, sim, out, r.restart);
+    a.numbers["completed"] = 0;
+    a.text["incomplete"] = "the run blew up at " + e.instability.text() +
+                           "; this is the last state that passed the stability check";
+    in_collective_phase() = false;
+    provenance.add_to(a);
+    kept.write(last_good, a, out.summary.steps);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "; the last good state (step %ld, day %.6g) is in ", static_cast<long>(figures[0]),
+                  figures[1] / earth::day);
+    where = buf + last_good + " (usable with --restart); nothing written to " + r.out;
+  }
+  if (talk && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n"); // ends the progress line
+  if (sim.rank() == 0) std::fprintf(stderr, "sphsw: unstable: %s%s\n", e.instability.text().c_str(), where.c_str());
+  return exit_unstable;
 }
 
 int run(const RunRequest& r, int argc, const char* const* argv) {
@@ -311,13 +438,41 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
   Simulation sim(*run.test_case, s);
   RunRecorder recorder(sim);
   const bool talk = !r.quiet && rank == 0;
-  const RunOutcome out = execute(run, sim, recorder, talk, r.restart);
+  RunOutcome out;
+  // A checkpoint is a run file (restart format) of the outputs so far and
+  // the current state as its last time, written atomically; --resume of the
+  // same command continues it.
+  const std::string identity = run_identity(run, r);
+  CheckpointCallback checkpoint;
+  if (run.checkpoint_every > 0)
+    checkpoint = [&](const ParticleSnapshot& state) {
+      const std::size_t outputs = recorder.outputs();
+      const RunRecorder kept = recorder.up_to(state, recorder.diagnostics().size(), sim);
+      RunOutcome now = out;
+      now.summary.steps = state.steps - out.first_step;
+      now.end_day = state.time / earth::day;
+      format::Attributes a = record(run, sim, now, r.restart);
+      a.numbers["completed"] = 0;
+      a.text["incomplete"] = "checkpoint at step " + std::to_string(state.steps) + ", day " +
+                             std::to_string(state.time / earth::day) + " (sphsw run ... --resume continues it)";
+      a.text["checkpoint_of"] = identity;
+      a.numbers["checkpoint_outputs"] = static_cast<double>(outputs);
+      a.numbers["checkpoint_first_step"] = static_cast<double>(out.first_step);
+      a.numbers["checkpoint_start_time"] = out.start_time;
+      kept.write(run.checkpoint, a, now.summary.steps);
+    };
+  try {
+    execute(run, sim, recorder, talk, r.restart, out, checkpoint);
+  } catch (const RunUnstable& e) {
+    return report_blow_up(e, run, sim, recorder, out, r, provenance, talk);
+  }
 
   format::Attributes a = record(run, sim, out, r.restart);
   add_parallel_figures(sim, out.summary, a, talk);
   in_collective_phase() = false; // the root writes alone from here
   provenance.add_to(a);
   recorder.write(r.out, a, out.summary.steps);
+  if (rank == 0 && run.checkpoint_every > 0) std::remove(run.checkpoint.c_str()); // the run is whole now
   if (talk)
     std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step per rank)\n", r.out.c_str(),
                  out.summary.steps, out.summary.wall_seconds,
@@ -334,11 +489,10 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
   sub->add_option("--case", r->case_id, "Case id: W1..W7, GAL, LSB (case-insensitive); required unless --restart");
   sub->add_option("--restart", r->restart,
                   "Continue from this run file's last particle state (bitwise the same as an unsplit run; case "
-                  "and scheme are the file's; --days is the day the run ends)")
-      ->check(CLI::ExistingFile);
-  sub->add_option("--alpha", r->alpha, "Rotation angle alpha [rad] (W1, W2, W3, LSB), in [0, pi]");
+                  "and scheme are the file's; --days is the day the run ends)");
+  sub->add_option("--alpha", r->alpha, "Rotation angle alpha [rad] (W1, W2, W3, LSB), in [0, pi]")->type_name("FLOAT");
   sub->add_flag("--perturbed", r->perturbed, "Perturbed variant (GAL)");
-  sub->add_option("--days", r->days, "Simulated days (default: the case's run length)");
+  sub->add_option("--days", r->days, "Simulated days, in (0, 1e4] (default: the case's run length)")->type_name("FLOAT");
   sub->add_option("--out,-o", r->out, "Output run file (written atomically)")->required();
   sub->add_option("--output-days", r->output_days, "Comma-separated output days (default: the case's)");
   // The option table: every setting's option, its help and its default.
@@ -352,7 +506,18 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
                     ->type_name(o.is_name ? "NAME" : (o.range.whole ? "INT" : "FLOAT"));
     table.emplace_back(o.name, opt);
   }
+  sub->add_option("--checkpoint-every", r->checkpoint_every,
+                  "Write the state every DAYS of simulated time to OUT.checkpoint (atomically; removed when the run "
+                  "completes), in (0, 1e4]")
+      ->type_name("DAYS");
+  sub->add_flag("--resume", r->resume,
+                "Continue from OUT.checkpoint if there is one (it must be of this same command); the finished file "
+                "is bitwise the uninterrupted run's");
   sub->add_flag("--quiet,-q", r->quiet, "No progress output");
+  sub->footer("Exit status: 0 done (the run file is at --out); 2 bad input or a failed write (one line on stderr, "
+              "nothing written); 3 unstable: a step failed the stability check (non-finite state, depth <= 0, a "
+              "particle off the sphere, or the step's Courant number beyond 2 x --cfl); the last good state is in "
+              "OUT.last-good.nc (usable with --restart) and nothing is written to --out.");
   return [r, texts, table, argc, argv] {
     for (const auto& [name, opt] : table)
       if (opt->count() > 0) r->given[name] = texts->at(name);
