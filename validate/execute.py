@@ -207,6 +207,21 @@ class Children:
         return _Guard()
 
 
+# A run of at least this many particle-days (W6 at N = 40962 for 10 days:
+# about 10 minutes of one core with the default scheme) checkpoints ten
+# times, so a killed campaign resumes it where it stopped (the finished file
+# is bitwise the uninterrupted run's: tests/cli/test_checkpoint.py). With
+# --resume and no checkpoint the solver simply starts, so the command is the
+# same for the first and every later attempt.
+CHECKPOINT_PARTICLE_DAYS = 40962 * 10
+
+
+def checkpoint_args(r: Run) -> list[str]:
+    if r.method != "sph" or r.n * r.days < CHECKPOINT_PARTICLE_DAYS:
+        return []
+    return ["--checkpoint-every", f"{r.days / 10:g}", "--resume"]
+
+
 class Runner:
     def __init__(self, sphsw: Path, spectral: Path | None, ranks: int, force: bool, log,
                  launcher: MpiLauncher | None = None, cores: int | None = None,
@@ -228,7 +243,8 @@ class Runner:
         if r.method == "sph":
             cmd = [str(self.sphsw), "run", "-q", "--case", r.case, *variant_args(r.variant),
                    "--particles", str(r.n), "--days", f"{r.days:g}",
-                   "--output-days", days_csv(r.output_days), "--out", str(out)]
+                   "--output-days", days_csv(r.output_days), "--out", str(out),
+                   *checkpoint_args(r)]
             if self.ranks > 1:
                 cmd = [*self.launcher.prefix(self.ranks, self.cores), *cmd]
             return cmd

@@ -246,3 +246,15 @@ def test_progress_lines_count_runs_and_give_an_eta(smoke):
     assert [re.match(r"\s+\[(\d+)/(\d+)\]", x).groups() for x in lines] == [("1", "2"), ("2", "2")], p.stdout
     assert all(re.search(r"ETA (\?|\d+s|\d+m\d\ds|\d+h\d\dm)$", x) for x in lines), lines
     assert lines[-1].endswith("ETA 0s")
+
+
+def test_long_runs_checkpoint_and_resume():
+    """A run of 40962 particles for 10 days or more checkpoints ten times and
+    resumes from its checkpoint when the campaign is run again; shorter runs
+    and spectral runs do not checkpoint."""
+    from types import SimpleNamespace
+    from validate import execute
+    long_run = SimpleNamespace(method="sph", n=40962, days=14.0)
+    assert execute.checkpoint_args(long_run) == ["--checkpoint-every", "1.4", "--resume"]
+    assert execute.checkpoint_args(SimpleNamespace(method="sph", n=10242, days=15.0)) == []
+    assert execute.checkpoint_args(SimpleNamespace(method="spectral", n=213, days=15.0)) == []
