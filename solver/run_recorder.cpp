@@ -226,6 +226,20 @@ void RunRecorder::restore(const std::string& path, std::size_t outputs, int rank
       d.angular_momentum = Vec3(lx[k], ly[k], lz[k]);
       d.h_min = hmin[k]; d.h_max = hmax[k]; d.cfl_max = cfl[k]; d.wall_seconds = wall[k];
     }
+    // The disorder measures, when the checkpoint has them (runs with SPH forces).
+    int probe = -1;
+    if (rows && nc_inq_varid(gd, "kernel_sum_rms", &probe) == NC_NOERR) {
+      const auto ks_rms = column("kernel_sum_rms"), ks_max = column("kernel_sum_max"),
+                 fm_rms = column("first_moment_rms"), fm_max = column("first_moment_max"),
+                 spacing = column("spacing_min_over_mean");
+      for (std::size_t k = 0; k < rows; ++k) {
+        auto& d = diagnostics_[k];
+        d.has_disorder = true;
+        d.kernel_sum_rms = ks_rms[k]; d.kernel_sum_max = ks_max[k];
+        d.first_moment_rms = fm_rms[k]; d.first_moment_max = fm_max[k];
+        d.spacing_min_over_mean = spacing[k];
+      }
+    }
     nc_close(ncid);
   } catch (const std::exception& e) {
     if (ncid >= 0) nc_close(ncid);

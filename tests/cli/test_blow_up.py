@@ -6,8 +6,9 @@ check to OUT.last-good.nc (a run file with completed = 0 that --restart
 continues), leaves --out alone and exits 3.
 
 Two honest ways to blow this solver up, both in the catalog's option space:
-GAL perturbed at 642 particles with no viscosity, eta 0.8 and CFL 2 grows
-NaN before day 1 (also used by tests/mpi/test_cases_rank_counts.sh); a
+GAL perturbed at 642 particles with the summation scheme (docs/solver.md)
+and no viscosity, eta 0.8 and CFL 2 grows NaN before day 1 (also used by
+tests/mpi/test_cases_rank_counts.sh); a
 contact repulsion 100 times the pressure force at CFL 2 throws particles at
 many times the signal speed the step was chosen for, in its first step."""
 import re
@@ -23,9 +24,14 @@ LINE = re.compile(r"^sphsw: unstable: step (\d+), day ([0-9.e+-]+): particle (\d
                   r"the last good state \(step (\d+), day ([0-9.e+-]+)\) is in (\S+) \(usable with --restart\); "
                   r"nothing written to (\S+)$")
 
+# The summation scheme without its viscosity: the default scheme stops at the
+# Courant check on the same run (its velocities grow faster than they turn NaN).
+SUMMATION_SCHEME = ["--depth", "summation", "--gradient", "corrected", "--remap-every", "0",
+                    "--output-reconstruction", "shepard"]
+
 CASES = {
     "GAL no viscosity (NaN)": (["--case", "GAL", "--perturbed", "--particles", "642", "--cfl", "2", "--viscosity", "0",
-                                "--eta", "0.8", "--days", "6"], "must be finite"),
+                                "--eta", "0.8", "--days", "6", *SUMMATION_SCHEME], "must be finite"),
     "contact repulsion (Courant)": (["--case", "W2", "--particles", "642", "--contact-radius", "1.6",
                                      "--contact-strength", "100", "--cfl", "2", "--days", "1"],
                                     r"must stay below 2 x --cfl 2"),
@@ -86,10 +92,15 @@ def test_blow_up_keeps_a_good_file_at_out(sphsw, good_run, tmp_path):
     # The same repulsion strength over 0.8 spacings acts on no pair of the
     # quasi-uniform initial set (nearest neighbours at >= 0.9 spacings).
     ["--case", "W2", "--contact-radius", "0.8", "--contact-strength", "100", "--days", "1"],
-    # W5 at the largest CFL: the Courant number grows up to 1.65 x within a
-    # step (measured), below the limit of 2 x.
-    ["--case", "W5", "--cfl", "2", "--days", "12"],
-], ids=["contact 0.8 spacings", "W5 cfl 2"])
+    # W5 at the largest CFL with the summation scheme and its viscosity: the
+    # Courant number grows up to 1.65 x within a step (measured), below the
+    # limit of 2 x.
+    ["--case", "W5", "--cfl", "2", "--days", "12", "--viscosity", "1", *SUMMATION_SCHEME],
+    # The default scheme near its limit: W5 at CFL 1 runs 12 days (measured);
+    # at CFL 1.5 it is unstable by step 4 (Courant number 6.0), which the
+    # check reports.
+    ["--case", "W5", "--cfl", "1", "--days", "12"],
+], ids=["contact 0.8 spacings", "W5 cfl 2 summation scheme", "W5 cfl 1"])
 def test_stable_run_is_not_flagged(sphsw, tmp_path, args):
     """The controls: runs near the limits complete, with no last good file."""
     out = tmp_path / "run.nc"

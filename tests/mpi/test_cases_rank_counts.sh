@@ -16,8 +16,10 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mkdir -p "$work"
 status=0
 variants=("--case W1 --alpha 0.05" "--case W2 --alpha 1.5207963" "--case W3 --alpha 1.0471976"
-          "--case W5" "--case GAL --perturbed" "--case LSB" "--case W6 --viscosity-switch balsara"
-          "--case W6 --gradient symmetric --viscosity 0")
+          "--case W5" "--case GAL --perturbed" "--case LSB"
+          "--case W6 --depth summation --gradient corrected --remap-every 0 --viscosity 1 --viscosity-switch balsara"
+          "--case W6 --depth summation --gradient symmetric --remap-every 0 --viscosity 0"
+          "--case W6 --viscosity 1")
 for args in "${variants[@]}"; do
   # shellcheck disable=SC2086
   "$mpiexec" -n 1 "$sphsw" run $args --particles 2562 --days 1 --output-days 0.5,1 -q --out "$work/one.nc" &&
