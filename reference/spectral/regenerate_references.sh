@@ -20,7 +20,7 @@ nice -n 10 "$bin" run --case W5 --truncation 42 --dt 900 --out "$out/spectral_re
 
 # W5 and W6 at T213, STSWM's del^4 coefficient 8e12 m^4/s, RK4.
 run --case W5 --truncation 213 --dt 150 --output-days 5,10,15 --days 15 --out "$out/W5_T213.nc"
-run --case W6 --truncation 213 --dt 100 --output-days 7,14 --days 14 --out "$out/W6_T213.nc"
+run --case W6 --truncation 213 --dt 100 --output-days 7,10,14 --days 14 --out "$out/W6_T213.nc"
 
 # Perturbed Galewsky jet, nu = 1e5 m^2/s Laplacian diffusion, RK4.
 run --case GAL --perturbed --truncation 256 --dt 90 --output-days 4,5,6 --days 6 --out "$out/GAL_perturbed1_T256.nc"
