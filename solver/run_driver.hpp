@@ -37,8 +37,8 @@ struct RunSummary {
 
 // Thrown by drive() when a step fails the stability check.
 struct RunUnstable : std::runtime_error {
-  RunUnstable(Instability what, bool has_last_good)
-      : std::runtime_error(what.text()), instability(std::move(what)), has_last_good(has_last_good) {}
+  RunUnstable(Instability what, bool passed_before)
+      : std::runtime_error(what.text()), instability(std::move(what)), has_last_good(passed_before) {}
   Instability instability;
   bool has_last_good;             // false: the first state already failed
   ParticleSnapshot last_good;     // the last state that passed (on the root rank; empty elsewhere)

@@ -174,7 +174,7 @@ void RunRecorder::restore(const std::string& path, std::size_t outputs, int rank
     auto read = [&](int g, int v, std::size_t t0, std::size_t nt, std::size_t width) {
       std::vector<double> out(nt * width);
       const std::size_t start[3] = {t0, 0, 0}, count[3] = {nt, grid_.nlat(), grid_.nlon()};
-      if (nt * width) nc_check(nc_get_vara_double(g, v, start, count, out.data()), "reading");
+      if (nt != 0 && width != 0) nc_check(nc_get_vara_double(g, v, start, count, out.data()), "reading");
       return out;
     };
     times_ = read(ncid, var(ncid, "time", true), 0, outputs, 1);

@@ -401,7 +401,6 @@ int report_blow_up(const RunUnstable& e, const ResolvedRun& run, const Simulatio
   std::string where = "; no state passed the check, nothing written";
   if (e.has_last_good) {
     const RunRecorder kept = recorder.up_to(e.last_good, e.last_good_diagnostics, sim);
-    int rank = sim.rank();
     // The root holds the state; every rank agrees on its step and time.
     double figures[2] = {static_cast<double>(e.last_good.steps), e.last_good.time};
     MPI_Bcast(figures, 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
