@@ -106,9 +106,10 @@ def test_installed_validate_helps_and_runs_a_campaign_from_any_folder(prefix, el
     assert Path(m["campaign"]["solver"]) == prefix / "bin" / "sphsw"
     assert m["campaign"]["commit"].startswith(head_commit())
     assert [r["status"] for r in m["runs"]] == ["PASS"]
-    # runs/ in the current folder, under the installed build's commit
-    run_file = Path(m["runs"][0]["run_file"])
-    assert run_file.is_file() and run_file.is_relative_to(elsewhere / "runs" / m["campaign"]["commit_key"])
+    # runs/ in the current folder, under the installed build's commit (the
+    # metrics hold it relative to the report folder: validate/metrics_paths.py)
+    run_file = (metrics.parent / m["runs"][0]["run_file"]).resolve()
+    assert run_file.is_file() and run_file.is_relative_to((elsewhere / "runs" / m["campaign"]["commit_key"]).resolve())
     assert (prefix / "share" / "sphsw" / "reference" / "data" / "W5_T213.nc").is_file()
 
 
