@@ -204,7 +204,8 @@ void pair_forces(const Particles& p, const PairGeometry& g,
       const double c = g.cos_angle[k];
       const double xj = p.x[j] * inv_a, yj = p.y[j] * inv_a, zj = p.z[j] * inv_a;
       const double ex = c * xi - xj, ey = c * yi - yj, ez = c * zi - zj; // grad_i W_ij = q e
-      const double mj = p.m[j], Vj = mj / p.h[j];
+      // V_j only for the SPH sums: the least-squares path does not divide per pair.
+      const double mj = p.m[j], Vj = least_squares ? 0.0 : mj / p.h[j];
       if (least_squares) {
         const double df = p.h[j] - hi + (bottom ? bottom[j] - bi : 0.0);
         lx += g.gx[k] * df; ly += g.gy[k] * df; lz += g.gz[k] * df;

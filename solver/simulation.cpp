@@ -143,8 +143,10 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
     reference_ = make_reference_set(n, settings_.point_set, *kernel_, radius_, settings_.scheme.skin);
   std::vector<double> depth; // the pair geometry (and count) only: h is the snapshot's
   summation_depth(p_, list_, *kernel_, radius_, geometry_, depth);
-  if (settings_.scheme.gradient == PressureGradient::least_squares)
+  if (settings_.scheme.gradient == PressureGradient::least_squares) {
     least_squares_gradient_weights(p_, radius_, H_, 3, geometry_); // the next step's first depth update uses them
+    gradient_fallbacks_ += geometry_.fit_fallbacks;
+  }
   unsigned long long pairs = geometry_.pairs();
   MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
   report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
