@@ -14,6 +14,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # machines needs the same instruction set.
 option(SPHSW_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# No errno from the math library: nothing reads it, and a sqrt that may set
+# it is a call the compiler cannot vectorise (the pair loops,
+# docs/performance.md). Results are unchanged: IEEE sqrt is exact either way.
+add_compile_options(-fno-math-errno)
 if(SPHSW_NATIVE)
   add_compile_options(-march=native)
 endif()

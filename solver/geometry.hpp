@@ -22,13 +22,21 @@ inline double central_angle(const Vec3& ni, const Vec3& nj) {
 // For d/2 < 0.1 the Taylor series of asin through x^15 is exact to
 // round-off (the first omitted term, 0.0121 x^17, is below 1e-18 x), and
 // about four times cheaper than the library call.
-inline double central_angle_from_chord(double d) {
+inline bool chord_in_series_range(double d) { return 0.5 * d < 0.1; }
+
+// 2 asin(d/2) by its Taylor series, for chords in chord_in_series_range():
+// no branch and no call, so that pair loops vectorise.
+inline double central_angle_from_chord_series(double d) {
   const double x = 0.5 * d;
-  if (x >= 0.1) return 2.0 * std::asin(x);
   const double y = x * x;
   return 2.0 * x *
          (1.0 + y * (1.0 / 6 + y * (3.0 / 40 + y * (5.0 / 112 + y * (35.0 / 1152 + y * (63.0 / 2816 +
                                                                    y * (231.0 / 13312 + y * (143.0 / 10240))))))));
+}
+
+inline double central_angle_from_chord(double d) {
+  if (!chord_in_series_range(d)) return 2.0 * std::asin(0.5 * d);
+  return central_angle_from_chord_series(d);
 }
 
 inline double great_circle_distance(const Vec3& ni, const Vec3& nj, double radius) {

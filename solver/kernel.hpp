@@ -10,7 +10,9 @@
 
 #include "solver/names.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -52,6 +54,27 @@ public:
   void value_and_derivative(double r, double& w, double& dw) const {
     w = value(r);
     dw = derivative(r);
+  }
+
+  // Both for n distances at once, without branches so that the loop
+  // vectorises: q is clamped to 1, where the Wendland factor (1 - q)^4
+  // makes both exactly zero, the values of value() and derivative() there.
+  void values_and_derivatives(const double* r, double* w, double* dw, std::size_t n) const {
+    if (shape_ == KernelShape::wendland_c2) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const double q = std::min(r[k] * inv_R_, 1.0);
+        const double s = 1.0 - q, s2 = s * s, s3 = s2 * s, s4 = s2 * s2;
+        w[k] = C_ * s4 * (1.0 + 4.0 * q);
+        dw[k] = C_ * inv_R_ * (-20.0 * q * s3);
+      }
+    } else {
+      for (std::size_t k = 0; k < n; ++k) {
+        const double q = std::min(r[k] * inv_R_, 1.0);
+        const double s = 1.0 - q, s2 = s * s, s3 = s2 * s, s4 = s2 * s2;
+        w[k] = C_ * s4 * s2 * (1.0 + q * (6.0 + q * (35.0 / 3.0)));
+        dw[k] = C_ * inv_R_ * (-56.0 / 3.0 * q * (1.0 + 5.0 * q) * s3 * s * s);
+      }
+    }
   }
 
 private:

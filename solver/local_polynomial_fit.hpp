@@ -25,7 +25,10 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace sphsw {
 
@@ -41,73 +44,197 @@ struct TangentFrame {
   }
 };
 
-class LocalPolynomialFit {
+// Storage that fits borrow for their sample matrices: the caller keeps one
+// across the fits of a loop, so that a fit per particle allocates nothing.
+struct FitWorkspace {
+  std::vector<double> basis, weighted;
+};
+
+// The fit of one degree and basis over a batch of samples, its sizes in the
+// number of terms fixed at compile time. The normal matrix is the product
+// P^T (W P) of the sample matrix P (a row of basis values per sample) and
+// the weighted one: dense products over contiguous columns, so that they
+// vectorise (the least-squares gradient makes one fit per particle and
+// step; sample by sample, with runtime-sized matrices, it was the solver's
+// largest cost: docs/performance.md).
+template <int Degree, bool WithConstant> class LocalPolynomialFit {
 public:
-  static constexpr int max_terms = 10; // degree 3 with the constant
-  // Sized at compile time so that a fit per particle allocates nothing.
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_terms, max_terms>;
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_terms, 1>;
+  static_assert(Degree >= 1 && Degree <= 3, "degrees 1 to 3");
+  static constexpr int degree = Degree;
+  static constexpr int first = WithConstant ? 0 : 1;
+  static constexpr int terms = (Degree + 1) * (Degree + 2) / 2 - first;
+  using Matrix = Eigen::Matrix<double, terms, terms>;
+  using Vector = Eigen::Matrix<double, terms, 1>;
+  using SampleMatrix = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, terms>>;
 
-  LocalPolynomialFit(int degree, bool with_constant) : degree_(degree), first_(with_constant ? 0 : 1) {
-    terms_ = (degree + 1) * (degree + 2) / 2 - first_;
-    G_.setZero(terms_, terms_);
-  }
+  explicit LocalPolynomialFit(FitWorkspace& workspace) : workspace_(workspace) {}
 
-  int terms() const { return terms_; }
-  int degree() const { return degree_; }
-
-  // The basis at (xi, eta), terms() values.
-  void basis(double xi, double eta, double* phi) const {
-    double all[max_terms];
+  // The basis at (xi, eta), terms values.
+  static void basis(double xi, double eta, double* phi) {
+    double all[terms + first];
     int k = 0;
     all[k++] = 1.0;
-    for (int d = 1; d <= degree_; ++d) {
+    for (int d = 1; d <= Degree; ++d) {
       // Degree d from degree d - 1: xi times each, then eta times the last.
       const int previous = k - d;
       for (int b = 0; b < d; ++b) all[k++] = xi * all[previous + b];
       all[k++] = eta * all[previous + d - 1];
     }
-    for (int t = 0; t < terms_; ++t) phi[t] = all[t + first_];
+    for (int t = 0; t < terms; ++t) phi[t] = all[t + first];
   }
 
-  void add(double xi, double eta, double weight) {
-    double phi[max_terms];
-    basis(xi, eta, phi);
-    for (int a = 0; a < terms_; ++a)
-      for (int b = a; b < terms_; ++b) G_(a, b) += weight * phi[a] * phi[b];
-    ++samples_;
+  // Fits the n samples (xi_k, eta_k) with weights w_k: forms and factorises
+  // the normal matrix. False if it is singular or too badly conditioned for
+  // the coefficients to mean anything (fewer samples than terms, or samples
+  // on a curve of the degree's polynomials).
+  bool fit(std::size_t n, const double* xi, const double* eta, const double* w) {
+    samples_ = n;
+    if (n < static_cast<std::size_t>(terms)) return false;
+    workspace_.basis.resize(n * terms);
+    workspace_.weighted.resize(n * terms);
+    SampleMatrix P = basis_matrix(), WP = weighted_matrix();
+    // Column by column, over all samples at once (vectorised): the same
+    // products as basis().
+    const Eigen::Map<const Eigen::ArrayXd> X(xi, static_cast<Eigen::Index>(n)), Y(eta, static_cast<Eigen::Index>(n));
+    auto column = [&](int t) { return P.col(t - first).array(); };
+    if constexpr (WithConstant) P.col(0).setOnes();
+    column(1) = X;
+    column(2) = Y;
+    if constexpr (Degree >= 2) {
+      column(3) = X * X;
+      column(4) = X * Y;
+      column(5) = Y * Y;
+    }
+    if constexpr (Degree >= 3) {
+      column(6) = X * column(3);
+      column(7) = X * column(4);
+      column(8) = X * column(5);
+      column(9) = Y * column(5);
+    }
+    WP = P.array().colwise() * Eigen::Map<const Eigen::ArrayXd>(w, static_cast<Eigen::Index>(n));
+    // The lower triangle of G = P^T (W P): one dot product over the
+    // samples per entry.
+    Matrix G;
+    for (int b = 0; b < terms; ++b)
+      for (int a = b; a < terms; ++a) G(a, b) = P.col(a).dot(WP.col(b));
+    return factorise(G);
   }
 
-  // Factorises the normal matrix; false if it is singular or too badly
-  // conditioned for the coefficients to mean anything (fewer samples than
-  // terms, or samples on a curve of the degree's polynomials).
-  bool solve() {
-    if (samples_ < terms_) return false;
-    G_ = G_.selfadjointView<Eigen::Upper>();
-    ldlt_.compute(G_);
-    if (ldlt_.info() != Eigen::Success || !ldlt_.isPositive()) return false;
-    const auto d = ldlt_.vectorD();
-    // Reciprocal condition estimate of the scaled matrix.
-    return d.minCoeff() > 1e-12 * d.maxCoeff();
+  // The weight of each sample in the coefficient of basis term c, after a
+  // successful fit(): out_k = w_k phi_k . G^-1 e_c (the coefficient is
+  // sum_k out_k f_k).
+  void sample_weights(int c, double* out) const {
+    double z[terms];
+    solve_units(c, c, z, z);
+    combine(z, out);
   }
 
-  // z = G^-1 e_c: the weight of sample j in the coefficient of basis term c
-  // is weight_j * phi_j . z.
-  Vector dual(int c) const {
-    Vector e = Vector::Zero(terms_);
-    e(c) = 1.0;
-    return ldlt_.solve(e);
+  // The same for two terms at once (their substitutions interleave).
+  void sample_weights(int c1, double* out1, int c2, double* out2) const {
+    double z1[terms], z2[terms];
+    solve_units(c1, c2, z1, z2);
+    const double* WP = workspace_.weighted.data();
+    const std::size_t n = samples_;
+    for (std::size_t k = 0; k < n; ++k) {
+      double s1 = 0, s2 = 0;
+      for (int t = 0; t < terms; ++t) {
+        const double c = WP[t * n + k];
+        s1 += c * z1[t];
+        s2 += c * z2[t];
+      }
+      out1[k] = s1;
+      out2[k] = s2;
+    }
   }
 
   // Index of the constant, d/dxi and d/deta terms in this basis.
-  int constant_term() const { return 0 - first_; }
-  int xi_term() const { return 1 - first_; }
-  int eta_term() const { return 2 - first_; }
+  static constexpr int constant_term() { return 0 - first; }
+  static constexpr int xi_term() { return 1 - first; }
+  static constexpr int eta_term() { return 2 - first; }
 
 private:
-  int degree_, first_, terms_ = 0, samples_ = 0;
-  Matrix G_;
-  Eigen::LDLT<Matrix> ldlt_;
+  // G = L L^T (Cholesky) from G's lower triangle, fixed-size loops that
+  // unroll: G is symmetric positive semi-definite by construction, and
+  // definite exactly when the fit is determined. False when a pivot is not
+  // positive, or when the reciprocal condition estimate from the pivots
+  // L_jj^2 is below 1e-12.
+  bool factorise(const Matrix& G) {
+    double smallest = 1e300, largest = 0;
+    for (int j = 0; j < terms; ++j) {
+      double d = G(j, j);
+      for (int k = 0; k < j; ++k) d -= L_[j][k] * L_[j][k];
+      if (!(d > 0)) return false;
+      smallest = std::min(smallest, d);
+      largest = std::max(largest, d);
+      inverse_pivot_[j] = 1.0 / std::sqrt(d);
+      for (int i = j + 1; i < terms; ++i) {
+        double e = G(i, j);
+        for (int k = 0; k < j; ++k) e -= L_[i][k] * L_[j][k];
+        L_[i][j] = e * inverse_pivot_[j];
+      }
+    }
+    return smallest > 1e-12 * largest;
+  }
+
+  // z1 = G^-1 e_c1 and z2 = G^-1 e_c2 by forward and back substitution with
+  // L, the two chains interleaved (each is a sequence of dependent steps).
+  void solve_units(int c1, int c2, double* z1, double* z2) const {
+    double y1[terms], y2[terms];
+    for (int i = 0; i < terms; ++i) {
+      double e1 = i == c1 ? 1.0 : 0.0, e2 = i == c2 ? 1.0 : 0.0;
+      for (int k = 0; k < i; ++k) {
+        e1 -= L_[i][k] * y1[k];
+        e2 -= L_[i][k] * y2[k];
+      }
+      y1[i] = e1 * inverse_pivot_[i];
+      y2[i] = e2 * inverse_pivot_[i];
+    }
+    for (int i = terms - 1; i >= 0; --i) {
+      double e1 = y1[i], e2 = y2[i];
+      for (int k = i + 1; k < terms; ++k) {
+        e1 -= L_[k][i] * z1[k];
+        e2 -= L_[k][i] * z2[k];
+      }
+      z1[i] = e1 * inverse_pivot_[i];
+      z2[i] = e2 * inverse_pivot_[i];
+    }
+  }
+
+  // out = (W P) z, term by term over contiguous columns (vectorises over
+  // the samples).
+  void combine(const double* z, double* out) const {
+    const SampleMatrix WP = weighted_matrix();
+    const Eigen::Index n = static_cast<Eigen::Index>(samples_);
+    for (Eigen::Index k = 0; k < n; ++k) out[k] = WP(k, 0) * z[0];
+    for (int t = 1; t < terms; ++t) {
+      const double* column = WP.col(t).data();
+      for (Eigen::Index k = 0; k < n; ++k) out[k] += column[k] * z[t];
+    }
+  }
+
+  SampleMatrix basis_matrix() const {
+    return SampleMatrix(workspace_.basis.data(), static_cast<Eigen::Index>(samples_), terms);
+  }
+  SampleMatrix weighted_matrix() const {
+    return SampleMatrix(workspace_.weighted.data(), static_cast<Eigen::Index>(samples_), terms);
+  }
+
+  FitWorkspace& workspace_;
+  std::size_t samples_ = 0;
+  double L_[terms][terms] = {};   // strictly lower part of the Cholesky factor
+  double inverse_pivot_[terms] = {}; // 1 / L_jj
 };
+
+// Calls f(LocalPolynomialFit<degree, with_constant>(workspace)) for a
+// degree known only at run time (1-3), returning what f returns: the
+// callers fall back from one degree to the next.
+template <bool WithConstant, class F> auto with_polynomial_fit(int degree, FitWorkspace& workspace, F&& f) {
+  switch (degree) {
+  case 1: return f(LocalPolynomialFit<1, WithConstant>(workspace));
+  case 2: return f(LocalPolynomialFit<2, WithConstant>(workspace));
+  case 3: return f(LocalPolynomialFit<3, WithConstant>(workspace));
+  default: throw std::invalid_argument("polynomial fit: the degree must be 1, 2 or 3");
+  }
+}
 
 } // namespace sphsw

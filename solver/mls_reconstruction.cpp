@@ -1,5 +1,6 @@
 #include "solver/mls_reconstruction.hpp"
 
+#include "solver/geometry.hpp"
 #include "solver/local_polynomial_fit.hpp"
 
 #include <cmath>
@@ -15,12 +16,15 @@ bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index
                                 std::vector<double>& weight) const {
   index.clear();
   weight.clear();
-  std::vector<double> w, xi, eta;
+  std::vector<double>&w = w_, &xi = xi_, &eta = eta_;
+  w.clear();
+  xi.clear();
+  eta.clear();
   const TangentFrame frame(q);
   const double inv_s = radius_ / smoothing_length_;
   search_.for_each_within(q, kernel_.support() / radius_, [&](std::size_t j) {
     const Vec3& p = points_[j];
-    const double wj = kernel_.value(radius_ * std::atan2(q.cross(p).norm(), q.dot(p)));
+    const double wj = kernel_.value(radius_ * central_angle_from_chord((p - q).norm()));
     if (!(wj > 0)) return;
     index.push_back(static_cast<std::uint32_t>(j));
     w.push_back(wj);
@@ -31,18 +35,13 @@ bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index
   if (index.empty()) return false;
   weight.assign(index.size(), 0.0);
   for (int order = degree_; order >= 1; --order) {
-    LocalPolynomialFit fit(order, true);
-    for (std::size_t k = 0; k < index.size(); ++k) fit.add(xi[k], eta[k], w[k]);
-    if (!fit.solve()) continue;
+    const bool solved = with_polynomial_fit<true>(order, workspace_, [&](auto fit) {
+      if (!fit.fit(index.size(), xi.data(), eta.data(), w.data())) return false;
+      fit.sample_weights(fit.constant_term(), weight.data());
+      return true;
+    });
+    if (!solved) continue;
     if (order < degree_) ++fallbacks_;
-    const auto z = fit.dual(fit.constant_term());
-    double phi[LocalPolynomialFit::max_terms];
-    for (std::size_t k = 0; k < index.size(); ++k) {
-      fit.basis(xi[k], eta[k], phi);
-      double c = 0;
-      for (int t = 0; t < fit.terms(); ++t) c += phi[t] * z(t);
-      weight[k] = w[k] * c;
-    }
     return true;
   }
   ++fallbacks_;

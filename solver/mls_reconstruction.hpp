@@ -14,6 +14,7 @@
 #pragma once
 
 #include "solver/kernel.hpp"
+#include "solver/local_polynomial_fit.hpp"
 #include "solver/neighbour_grid.hpp"
 #include "solver/particles.hpp"
 
@@ -52,6 +53,10 @@ private:
   int degree_;
   NeighbourGrid search_;
   mutable std::size_t fallbacks_ = 0;
+  // Per-query storage, kept so that a query allocates nothing (the output
+  // grid and every remap make one query per point).
+  mutable std::vector<double> w_, xi_, eta_;
+  mutable FitWorkspace workspace_;
 };
 
 } // namespace sphsw

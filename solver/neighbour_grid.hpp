@@ -1,6 +1,6 @@
 // Neighbour search: points filed into the cells of the auxiliary spherical
 // grid (cell_grid.hpp); a query visits the cells overlapping its cap and
-// tests the candidates on the exact central angle.
+// tests the candidates on the central angle (by the chord).
 #pragma once
 
 #include "solver/cell_grid.hpp"
@@ -35,14 +35,17 @@ private:
 
 template <class F> void NeighbourGrid::for_each_within(const Vec3& q, double rho, F&& f) const {
   const double cos_rho = std::cos(rho);
+  // The angle test on the squared chord, |q - p|^2 <= (2 sin(rho/2))^2: the
+  // chord comes from coordinate differences, exact to an ulp however close
+  // the points, and needs no transcendental function per candidate.
+  const double chord_rho = 2.0 * std::sin(0.5 * rho), chord2_rho = chord_rho * chord_rho;
   cells_.for_each_cell_in_cap(q, rho, [&](std::size_t cell) {
     for (std::size_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
       const double dot = q.x() * px_[k] + q.y() * py_[k] + q.z() * pz_[k];
-      // Coarse test on the dot product with slack, then the exact angle:
-      // near rho the dot product is not precise enough on its own.
+      // Coarse test on the dot product with slack first.
       if (dot < cos_rho - 1e-12) continue;
-      const Vec3 p(px_[k], py_[k], pz_[k]);
-      if (std::atan2(q.cross(p).norm(), q.dot(p)) <= rho) f(static_cast<std::size_t>(members_[k]));
+      const double dx = q.x() - px_[k], dy = q.y() - py_[k], dz = q.z() - pz_[k];
+      if (dx * dx + dy * dy + dz * dz <= chord2_rho) f(static_cast<std::size_t>(members_[k]));
     }
   });
 }

@@ -28,28 +28,52 @@ void summation_depth(const Particles& p, const NeighbourList& list, const Spheri
   // the squared chord, before any transcendental function.
   const double chord_max = 2.0 * std::sin(0.5 * kernel.support() / radius);
   const double chord2_max = chord_max * chord_max;
+  // Per particle, in three loops: the listed pairs are tested and the pairs
+  // inside the support compacted (a branch per pair), then the geometry and
+  // the kernel of the compacted pairs are computed without branches, so
+  // that they vectorise; pairs beyond the chord series' range (coarse sets,
+  // N below about 3000) are redone with asin.
+  std::vector<std::uint32_t> inside;
+  std::vector<double> chord2, arc, sine, cosine, w, dw;
   for (std::size_t i = 0; i < p.owned; ++i) {
     const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
-    double sum = p.m[i] * w0;
+    const std::size_t listed = list.start[i + 1] - list.start[i];
+    inside.resize(listed);
+    chord2.resize(listed);
+    std::size_t n = 0;
+    double farthest2 = 0;
     for (std::size_t k = list.start[i]; k < list.start[i + 1]; ++k) {
-      const std::size_t j = list.index[k];
+      const std::uint32_t j = list.index[k];
       const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
       const double d2 = dx * dx + dy * dy + dz * dz;
+      inside[n] = j;
+      chord2[n] = d2;
+      const bool in_support = d2 < chord2_max;
+      farthest2 = in_support ? std::max(farthest2, d2) : farthest2;
+      n += in_support;
+    }
+    for (auto* a : {&arc, &sine, &cosine, &w, &dw}) a->resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
       // cos(theta) = 1 - d^2/2 and sin(theta) = d sqrt(1 - d^2/4) for the
       // chord d: exact identities, accurate for close pairs.
-      if (d2 >= chord2_max) continue;
-      const double d = std::sqrt(d2);
-      const double s = d * std::sqrt(1.0 - 0.25 * d2);
-      double w, dw;
-      kernel.value_and_derivative(radius * central_angle_from_chord(d), w, dw);
-      g.index.push_back(static_cast<std::uint32_t>(j));
-      g.cos_angle.push_back(1.0 - 0.5 * d2);
-      g.w.push_back(w);
-      // s > 0 for distinct points; dw -> 0 linearly as r -> 0, so q stays finite.
-      g.dw_over_sin.push_back(s > 0 ? dw / s : 0.0);
-      sum += p.m[j] * w;
+      const double d2 = chord2[k], d = std::sqrt(d2);
+      sine[k] = d * std::sqrt(1.0 - 0.25 * d2);
+      cosine[k] = 1.0 - 0.5 * d2;
+      arc[k] = radius * central_angle_from_chord_series(d);
     }
+    if (!chord_in_series_range(std::sqrt(farthest2)))
+      for (std::size_t k = 0; k < n; ++k) arc[k] = radius * central_angle_from_chord(std::sqrt(chord2[k]));
+    kernel.values_and_derivatives(arc.data(), w.data(), dw.data(), n);
+    // s > 0 for distinct points; dw -> 0 linearly as r -> 0, so q stays
+    // finite (and zero for coincident points, whose s is replaced by 1).
+    for (std::size_t k = 0; k < n; ++k) dw[k] /= sine[k] > 0 ? sine[k] : 1.0;
+    double sum = p.m[i] * w0;
+    for (std::size_t k = 0; k < n; ++k) sum += p.m[inside[k]] * w[k];
     depth[i] = sum;
+    g.index.insert(g.index.end(), inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(n));
+    g.cos_angle.insert(g.cos_angle.end(), cosine.begin(), cosine.end());
+    g.w.insert(g.w.end(), w.begin(), w.end());
+    g.dw_over_sin.insert(g.dw_over_sin.end(), dw.begin(), dw.end());
     g.start[i + 1] = g.index.size();
   }
 }
@@ -63,12 +87,12 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
   g.fit_fallbacks = 0;
   const double inv_a = 1.0 / radius;
   const double inv_s = radius / smoothing_length; // tangent coordinates in units of H
-  std::vector<double> xi, eta;
+  std::vector<double> xi, eta, along_e1, along_e2;
+  FitWorkspace workspace;
   for (std::size_t i = 0; i < p.owned; ++i) {
     const TangentFrame frame(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) * inv_a);
     const std::size_t begin = g.start[i], end = g.start[i + 1];
-    xi.resize(end - begin);
-    eta.resize(end - begin);
+    for (auto* a : {&xi, &eta, &along_e1, &along_e2}) a->resize(end - begin);
     for (std::size_t k = begin; k < end; ++k) {
       const std::size_t j = g.index[k];
       const Eigen::Vector3d d = Eigen::Vector3d(p.x[j], p.y[j], p.z[j]) * inv_a - frame.n;
@@ -77,25 +101,21 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
     }
     // The requested degree, or the highest one the neighbourhood supports.
     for (int order = degree; order >= 1; --order) {
-      LocalPolynomialFit fit(order, false);
-      for (std::size_t k = begin; k < end; ++k) fit.add(xi[k - begin], eta[k - begin], g.w[k]);
-      if (!fit.solve()) {
+      const bool solved = with_polynomial_fit<false>(order, workspace, [&](auto fit) {
+        if (!fit.fit(end - begin, xi.data(), eta.data(), &g.w[begin])) return false;
+        fit.sample_weights(fit.xi_term(), along_e1.data(), fit.eta_term(), along_e2.data());
+        return true;
+      });
+      if (!solved) {
         ++g.fit_fallbacks;
         continue;
       }
-      const auto z1 = fit.dual(fit.xi_term()), z2 = fit.dual(fit.eta_term());
-      double phi[LocalPolynomialFit::max_terms];
+      const double inv_H = 1.0 / smoothing_length;
       for (std::size_t k = begin; k < end; ++k) {
-        fit.basis(xi[k - begin], eta[k - begin], phi);
-        double c1 = 0, c2 = 0;
-        for (int t = 0; t < fit.terms(); ++t) {
-          c1 += phi[t] * z1(t);
-          c2 += phi[t] * z2(t);
-        }
-        const Eigen::Vector3d gk = (g.w[k] / smoothing_length) * (c1 * frame.e1 + c2 * frame.e2);
-        g.gx[k] = gk.x();
-        g.gy[k] = gk.y();
-        g.gz[k] = gk.z();
+        const double c1 = along_e1[k - begin] * inv_H, c2 = along_e2[k - begin] * inv_H;
+        g.gx[k] = c1 * frame.e1.x() + c2 * frame.e2.x();
+        g.gy[k] = c1 * frame.e1.y() + c2 * frame.e2.y();
+        g.gz[k] = c1 * frame.e1.z() + c2 * frame.e2.z();
       }
       break;
     }
