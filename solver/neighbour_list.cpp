@@ -7,7 +7,36 @@
 
 namespace sphsw {
 
-void NeighbourList::build(const Particles& p, double support, double skin, double radius) {
+void NeighbourList::build(const Particles& p, double support, double skin, double radius, bool remember) {
+  Remembered& r = remembered_;
+  const bool same = remember && r.owned == p.owned && r.support == support && r.skin == skin &&
+                    r.radius == radius && r.id == p.id && r.x == p.x && r.y == p.y && r.z == p.z;
+  if (same) {
+    start = r.start;
+    index = r.index;
+  } else {
+    search(p, support, skin, radius);
+    if (remember) {
+      r.id = p.id;
+      r.x = p.x;
+      r.y = p.y;
+      r.z = p.z;
+      r.owned = p.owned;
+      r.support = support;
+      r.skin = skin;
+      r.radius = radius;
+      r.start = start;
+      r.index = index;
+    }
+  }
+  x0_.assign(p.x.begin(), p.x.end());
+  y0_.assign(p.y.begin(), p.y.end());
+  z0_.assign(p.z.begin(), p.z.end());
+  allowed_ = 0.5 * skin * support;
+  radius_ = radius;
+}
+
+void NeighbourList::search(const Particles& p, double support, double skin, double radius) {
   const std::size_t n = p.size();
   std::vector<double> ux(n), uy(n), uz(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -20,21 +49,19 @@ void NeighbourList::build(const Particles& p, double support, double skin, doubl
   start.assign(p.owned + 1, 0);
   index.clear();
   index.reserve(p.owned * 40);
-  std::vector<std::uint32_t> found;
+  // Sorted by global id through keys id * 2^32 + j: ids are unique, so the
+  // order is the id order, and sorting plain integers needs no indirection
+  // (ids and indices stay below 2^32: at most 1e9 particles).
+  std::vector<std::uint64_t> found;
   for (std::size_t i = 0; i < p.owned; ++i) {
     found.clear();
     grid.for_each_within(Vec3(ux[i], uy[i], uz[i]), rho, [&](std::size_t j) {
-      if (j != i) found.push_back(static_cast<std::uint32_t>(j));
+      if (j != i) found.push_back(static_cast<std::uint64_t>(p.id[j]) << 32 | static_cast<std::uint64_t>(j));
     });
-    std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
-    index.insert(index.end(), found.begin(), found.end());
+    std::sort(found.begin(), found.end());
+    for (const std::uint64_t key : found) index.push_back(static_cast<std::uint32_t>(key & 0xffffffffu));
     start[i + 1] = index.size();
   }
-  x0_.assign(p.x.begin(), p.x.end());
-  y0_.assign(p.y.begin(), p.y.end());
-  z0_.assign(p.z.begin(), p.z.end());
-  allowed_ = 0.5 * skin * support;
-  radius_ = radius;
 }
 
 bool NeighbourList::needs_rebuild(const Particles& p) const {

@@ -15,7 +15,13 @@ namespace sphsw {
 class NeighbourList {
 public:
   // Lists neighbours within support * (1 + skin) of each owned particle.
-  void build(const Particles& p, double support, double skin, double radius);
+  // With 'remember', a build for exactly the configuration of the last
+  // remembered one (the same ids at the same positions, bit for bit, the
+  // same owned count and search radius) restores that list instead of
+  // searching, and any other build is remembered: after every remap the
+  // particles sit on the same reference set in the same order, so the
+  // search is done once per run instead of once per remap.
+  void build(const Particles& p, double support, double skin, double radius, bool remember = false);
 
   // Whether the particles moved far enough since build() to invalidate it.
   bool needs_rebuild(const Particles& p) const;
@@ -27,9 +33,21 @@ public:
   std::vector<std::uint32_t> index;  // neighbour j (excludes i itself)
 
 private:
+  void search(const Particles& p, double support, double skin, double radius);
+
   std::vector<double> x0_, y0_, z0_; // positions at build time
   double allowed_ = 0;               // half the skin [m]
   double radius_ = 1;
+
+  // The remembered configuration and its list.
+  struct Remembered {
+    std::vector<std::int64_t> id;
+    std::vector<double> x, y, z;
+    std::size_t owned = 0;
+    double support = 0, skin = 0, radius = 0;
+    std::vector<std::size_t> start;
+    std::vector<std::uint32_t> index;
+  } remembered_;
 };
 
 } // namespace sphsw

@@ -181,7 +181,8 @@ void Simulation::distribute(const std::vector<ParticleField>& replicated_fields)
   // Nothing moves here; migrate() orders the owned particles by the curve.
   exchange_->migrate(p_, replicated_fields, *decomposition_, radius_);
   exchange_->build_ghosts(p_, replicated_fields, *decomposition_, search_angle(), radius_);
-  list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
+  // Remembered: every remap distributes the same reference set again.
+  list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_, true);
 }
 
 void Simulation::redistribute() {
