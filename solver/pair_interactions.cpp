@@ -204,6 +204,30 @@ void pair_forces(const Particles& p, const PairGeometry& g,
   const double cos_contact = std::cos(s.contact_radius / radius);
   // -g m_j Phi'(r) t_ij with Phi' = -3 C (1 - r/r_c)^2 / (r_c H^2).
   const double contact_scale = 3.0 * s.contact_strength / (s.contact_radius * H * H);
+  if (least_squares && !need_gradient && !viscous && !contact) {
+    // The default scheme's steps between outputs: -g sum_j g_ij (f_j - f_i)
+    // alone. Streams the weights and the indices, none of the other pair
+    // geometry (the general loop below reads it all; the sums are the same,
+    // in the same order).
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      const double hi = p.h[i], bi = bottom ? bottom[i] : 0.0;
+      double lx = 0, ly = 0, lz = 0;
+      for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
+        const std::size_t j = g.index[k];
+        const double df = p.h[j] - hi + (bottom ? bottom[j] - bi : 0.0);
+        lx += g.gx[k] * df;
+        ly += g.gy[k] * df;
+        lz += g.gz[k] * df;
+      }
+      const Eigen::Vector3d n(p.x[i] * inv_a, p.y[i] * inv_a, p.z[i] * inv_a);
+      Eigen::Vector3d a = -s.gravity * Eigen::Vector3d(lx, ly, lz);
+      a -= a.dot(n) * n; // tangent to round-off
+      out.ax[i] = a.x();
+      out.ay[i] = a.y();
+      out.az[i] = a.z();
+    }
+    return;
+  }
   for (std::size_t i = 0; i < p.owned; ++i) {
     const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
     const double hi = p.h[i], ci = std::sqrt(s.gravity * hi);
