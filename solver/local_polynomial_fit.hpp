@@ -60,28 +60,12 @@ struct FitWorkspace {
 template <int Degree, bool WithConstant> class LocalPolynomialFit {
 public:
   static_assert(Degree >= 1 && Degree <= 3, "degrees 1 to 3");
-  static constexpr int degree = Degree;
   static constexpr int first = WithConstant ? 0 : 1;
   static constexpr int terms = (Degree + 1) * (Degree + 2) / 2 - first;
   using Matrix = Eigen::Matrix<double, terms, terms>;
-  using Vector = Eigen::Matrix<double, terms, 1>;
   using SampleMatrix = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, terms>>;
 
   explicit LocalPolynomialFit(FitWorkspace& workspace) : workspace_(workspace) {}
-
-  // The basis at (xi, eta), terms values.
-  static void basis(double xi, double eta, double* phi) {
-    double all[terms + first];
-    int k = 0;
-    all[k++] = 1.0;
-    for (int d = 1; d <= Degree; ++d) {
-      // Degree d from degree d - 1: xi times each, then eta times the last.
-      const int previous = k - d;
-      for (int b = 0; b < d; ++b) all[k++] = xi * all[previous + b];
-      all[k++] = eta * all[previous + d - 1];
-    }
-    for (int t = 0; t < terms; ++t) phi[t] = all[t + first];
-  }
 
   // Fits the n samples (xi_k, eta_k) with weights w_k: forms and factorises
   // the normal matrix. False if it is singular or too badly conditioned for
@@ -93,8 +77,8 @@ public:
     workspace_.basis.resize(n * terms);
     workspace_.weighted.resize(n * terms);
     SampleMatrix P = basis_matrix(), WP = weighted_matrix();
-    // Column by column, over all samples at once (vectorised): the same
-    // products as basis().
+    // Column by column, over all samples at once (vectorised): degree d
+    // from degree d - 1, xi times each term, then eta times the last.
     const Eigen::Map<const Eigen::ArrayXd> X(xi, static_cast<Eigen::Index>(n)), Y(eta, static_cast<Eigen::Index>(n));
     auto column = [&](int t) { return P.col(t - first).array(); };
     if constexpr (WithConstant) P.col(0).setOnes();
@@ -133,18 +117,8 @@ public:
   void sample_weights(int c1, double* out1, int c2, double* out2) const {
     double z1[terms], z2[terms];
     solve_units(c1, c2, z1, z2);
-    const double* WP = workspace_.weighted.data();
-    const std::size_t n = samples_;
-    for (std::size_t k = 0; k < n; ++k) {
-      double s1 = 0, s2 = 0;
-      for (int t = 0; t < terms; ++t) {
-        const double c = WP[t * n + k];
-        s1 += c * z1[t];
-        s2 += c * z2[t];
-      }
-      out1[k] = s1;
-      out2[k] = s2;
-    }
+    combine(z1, out1);
+    combine(z2, out2);
   }
 
   // Index of the constant, d/dxi and d/deta terms in this basis.
