@@ -8,6 +8,9 @@
 #include "solver/neighbour_list.hpp"
 #include "solver/particles.hpp"
 
+#include <mpi.h>
+
+#include <functional>
 #include <vector>
 
 namespace sphsw {
@@ -19,8 +22,16 @@ struct MassFitReport {
   double min_mass = 0, max_mass = 0;
 };
 
-// Sets p.m (owned particles; no ghosts at initialisation) from target depths.
-MassFitReport fit_masses(Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
-                         double radius, const std::vector<double>& target_depth);
+// Copies the owners' values of a per-particle array (owned, then ghosts)
+// into its ghost entries; empty when the particles have no ghosts.
+using GhostRefresh = std::function<void(std::vector<double>&)>;
+
+// Sets p.m of the owned particles and their ghosts from the owned target
+// depths. Collective over comm: each rank holds its owned rows (the list's
+// neighbours may be ghosts); the masses are bitwise the same at any rank
+// count, and the same on one rank with comm = MPI_COMM_SELF and no ghosts.
+MassFitReport fit_masses(Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+                         const std::vector<double>& target_depth, MPI_Comm comm = MPI_COMM_SELF,
+                         const GhostRefresh& refresh_ghosts = {});
 
 } // namespace sphsw

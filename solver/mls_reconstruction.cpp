@@ -12,6 +12,10 @@ MlsReconstruction::MlsReconstruction(const std::vector<Vec3>& unit_points, const
     : points_(unit_points), kernel_(kernel), radius_(radius), smoothing_length_(smoothing_length),
       degree_(degree), search_(unit_points, kernel.support() / radius) {}
 
+void MlsReconstruction::mark_support(const Vec3& q, std::vector<char>& mark) const {
+  search_.for_each_within(q, kernel_.support() / radius_, [&](std::size_t j) { mark[j] = 1; });
+}
+
 bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index,
                                 std::vector<double>& weight) const {
   index.clear();
@@ -51,11 +55,12 @@ bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index
   return true;
 }
 
-void MlsReconstruction::twice(const std::vector<std::vector<double>*>& fields) const {
+void MlsReconstruction::twice(const std::vector<std::vector<double>*>& fields, const std::vector<char>* only) const {
   std::vector<std::vector<double>> fitted(fields.size(), std::vector<double>(points_.size(), 0.0));
   std::vector<std::uint32_t> index;
   std::vector<double> weight;
   for (std::size_t j = 0; j < points_.size(); ++j) {
+    if (only && !(*only)[j]) continue;
     weights(points_[j], index, weight); // never empty: j is in its own support
     for (std::size_t f = 0; f < fields.size(); ++f) {
       double s = 0;
@@ -64,7 +69,8 @@ void MlsReconstruction::twice(const std::vector<std::vector<double>*>& fields) c
     }
   }
   for (std::size_t f = 0; f < fields.size(); ++f)
-    for (std::size_t j = 0; j < points_.size(); ++j) (*fields[f])[j] = 2 * (*fields[f])[j] - fitted[f][j];
+    for (std::size_t j = 0; j < points_.size(); ++j)
+      if (!only || (*only)[j]) (*fields[f])[j] = 2 * (*fields[f])[j] - fitted[f][j];
 }
 
 } // namespace sphsw

@@ -40,8 +40,14 @@ public:
   // fit's smoothing bias S f - f, estimated where f is known, is so taken
   // out of what the fit then reconstructs elsewhere (sph_scheme.hpp,
   // RemapInterpolation::twicing). One set of weights per particle serves
-  // every field; each field has one value per particle.
-  void twice(const std::vector<std::vector<double>*>& fields) const;
+  // every field; each field has one value per particle. With 'only', just
+  // the particles j with only[j] != 0 are twiced (the values elsewhere are
+  // left as they were): a remap of part of the set reads no others.
+  void twice(const std::vector<std::vector<double>*>& fields, const std::vector<char>* only = nullptr) const;
+
+  // Sets mark[j] = 1 for every particle that weights(unit_query, ...) can
+  // read (those within the support; mark has one entry per particle).
+  void mark_support(const Vec3& unit_query, std::vector<char>& mark) const;
 
   // Queries that fell back below the requested degree.
   std::size_t fallbacks() const { return fallbacks_; }

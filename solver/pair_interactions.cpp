@@ -158,26 +158,6 @@ void particle_disorder(const Particles& p, const PairGeometry& g, double w0, dou
   }
 }
 
-Eigen::SparseMatrix<double> kernel_matrix(const Particles& p, const NeighbourList& list,
-                                          const SphericalKernel& kernel, double radius) {
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(list.pairs() + p.owned);
-  const double w0 = kernel.value(0.0);
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    entries.emplace_back(static_cast<int>(i), static_cast<int>(i), w0);
-    const Vec3 ni = p.position(i) / radius;
-    for (std::size_t k = list.start[i]; k < list.start[i + 1]; ++k) {
-      const std::size_t j = list.index[k];
-      const Vec3 nj = p.position(j) / radius;
-      const double w = kernel.value(radius * std::atan2(ni.cross(nj).norm(), ni.dot(nj)));
-      if (w > 0) entries.emplace_back(static_cast<int>(i), static_cast<int>(j), w);
-    }
-  }
-  Eigen::SparseMatrix<double> A(static_cast<int>(p.owned), static_cast<int>(p.owned));
-  A.setFromTriplets(entries.begin(), entries.end());
-  return A;
-}
-
 void pair_forces(const Particles& p, const PairGeometry& g,
                  const ForceSettings& s, double radius, PairForces& out) {
   out.ax.assign(p.owned, 0.0);

@@ -13,7 +13,6 @@
 #include "solver/particles.hpp"
 #include "solver/sph_scheme.hpp"
 
-#include <Eigen/SparseCore>
 #include <vector>
 
 namespace sphsw {
@@ -64,11 +63,6 @@ void surface_divergence(const Particles& p, const PairGeometry& geometry, std::v
 void particle_disorder(const Particles& p, const PairGeometry& geometry, double self_weight,
                        double smoothing_length, double radius, std::vector<double>& kernel_sum_deviation,
                        std::vector<double>& first_moment, std::vector<double>& nearest);
-
-// Kernel matrix A_ij = W(r_ij) over owned particles (self included), for the
-// mass fit A m = h.
-Eigen::SparseMatrix<double> kernel_matrix(const Particles& p, const NeighbourList& list,
-                                          const SphericalKernel& kernel, double radius);
 
 struct ForceSettings {
   PressureGradient gradient = PressureGradient::corrected; // least_squares needs geometry.gx/gy/gz

@@ -1,6 +1,8 @@
 #include "solver/particle_set.hpp"
 
+#include "solver/geometry.hpp"
 #include "solver/neighbour_grid.hpp"
+#include "solver/reproducible_sum.hpp"
 
 #include <array>
 #include <cmath>
@@ -125,31 +127,51 @@ std::vector<Vec3> initial_points(std::size_t n, PointSetKind kind, double jitter
   return jittered_points(quasi_uniform_points(n, kind), jitter, seed);
 }
 
-PointSetQuality point_set_quality(const std::vector<Vec3>& points) {
+PointSetQuality point_set_quality(const std::vector<Vec3>& points, MPI_Comm comm) {
   PointSetQuality q;
   if (points.size() < 2) return q;
-  // Search radius a few mean spacings; grows until every point has a neighbour.
-  double radius = 3.0 * std::sqrt(4 * std::numbers::pi / static_cast<double>(points.size()));
-  std::vector<double> nearest(points.size(), std::numeric_limits<double>::infinity());
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  // This rank's share of the points (any split gives the same figures:
+  // exact minima and maxima, a reproducible sum).
+  const std::size_t n = points.size();
+  const std::size_t first = n * static_cast<std::size_t>(rank) / static_cast<std::size_t>(ranks);
+  const std::size_t last = n * static_cast<std::size_t>(rank + 1) / static_cast<std::size_t>(ranks);
+  // Search radius a few mean spacings; grows until every point has a
+  // neighbour. The nearest is found by the chord (monotone in the angle)
+  // and only its angle is computed.
+  double radius = 3.0 * std::sqrt(4 * std::numbers::pi / static_cast<double>(n));
+  std::vector<double> nearest(last - first, std::numeric_limits<double>::infinity());
   for (;;) {
     const NeighbourGrid grid(points, std::min(radius, std::numbers::pi));
-    bool all = true;
-    for (std::size_t i = 0; i < points.size(); ++i) {
+    int all = 1;
+    for (std::size_t i = first; i < last; ++i) {
+      double closest = std::numeric_limits<double>::infinity();
+      std::size_t at = i;
       grid.for_each_within(points[i], radius, [&](std::size_t j) {
-        if (j != i) nearest[i] = std::min(nearest[i], std::atan2(points[i].cross(points[j]).norm(), points[i].dot(points[j])));
+        const double c = (points[i] - points[j]).squaredNorm();
+        if (j != i && c < closest) {
+          closest = c;
+          at = j;
+        }
       });
-      all = all && std::isfinite(nearest[i]);
+      if (at != i) nearest[i - first] = central_angle(points[i], points[at]);
+      all = all && std::isfinite(nearest[i - first]);
     }
+    MPI_Allreduce(MPI_IN_PLACE, &all, 1, MPI_INT, MPI_LAND, comm);
     if (all || radius >= std::numbers::pi) break;
     radius *= 2;
   }
-  q.min_nearest = std::numeric_limits<double>::infinity();
+  double extremes[2] = {-std::numeric_limits<double>::infinity(), 0}; // -min, max
   for (double d : nearest) {
-    q.min_nearest = std::min(q.min_nearest, d);
-    q.max_nearest = std::max(q.max_nearest, d);
-    q.mean_nearest += d;
+    extremes[0] = std::max(extremes[0], -d);
+    extremes[1] = std::max(extremes[1], d);
   }
-  q.mean_nearest /= static_cast<double>(nearest.size());
+  MPI_Allreduce(MPI_IN_PLACE, extremes, 2, MPI_DOUBLE, MPI_MAX, comm);
+  q.min_nearest = -extremes[0];
+  q.max_nearest = extremes[1];
+  q.mean_nearest = reproducible_sums({nearest}, comm)[0] / static_cast<double>(n);
   return q;
 }
 

@@ -1,6 +1,8 @@
 // Quasi-uniform point sets on the unit sphere.
 #pragma once
 
+#include <mpi.h>
+
 #include "solver/names.hpp"
 
 #include <Eigen/Core>
@@ -50,6 +52,8 @@ struct PointSetQuality {
   double min_nearest = 0, mean_nearest = 0, max_nearest = 0; // radians
   double ratio() const { return min_nearest / mean_nearest; }
 };
-PointSetQuality point_set_quality(const std::vector<Vec3>& unit_points);
+// Collective over comm: each rank measures its share of the points, and
+// every rank returns the whole set's figures (the same bits at any rank count).
+PointSetQuality point_set_quality(const std::vector<Vec3>& unit_points, MPI_Comm comm = MPI_COMM_SELF);
 
 } // namespace sphsw

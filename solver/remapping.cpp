@@ -4,6 +4,10 @@
 #include "solver/mass_fit.hpp"
 #include "solver/mls_reconstruction.hpp"
 #include "solver/neighbour_list.hpp"
+#include "solver/particle_exchange.hpp"
+
+#include <numeric>
+#include <stdexcept>
 
 namespace sphsw {
 
@@ -23,24 +27,58 @@ Particles at_points(const std::vector<Vec3>& points, double radius) {
 
 } // namespace
 
-ReferenceSet make_reference_set(std::vector<Vec3> points, const SphericalKernel& kernel, double radius,
-                                double skin) {
+ReferenceSet make_reference_set(std::vector<Vec3> points, Particles& p, const NeighbourList& list,
+                                const SphericalKernel& kernel, double radius, MPI_Comm comm,
+                                const GhostRefresh& refresh_ghosts) {
   ReferenceSet r;
   r.points = std::move(points);
   const std::size_t n = r.points.size();
-  Particles p = at_points(r.points, radius);
-  NeighbourList list;
-  list.build(p, kernel.support(), skin, radius);
-  r.volume_fit = fit_masses(p, list, kernel, radius, std::vector<double>(n, 1.0));
-  r.volume = p.m;
+  r.volume_fit = fit_masses(p, list, kernel, radius, std::vector<double>(p.owned, 1.0), comm, refresh_ghosts);
+  // Every rank's volumes to every rank, placed by id.
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  const int mine = static_cast<int>(p.owned);
+  std::vector<int> count(ranks), offset(ranks, 0);
+  MPI_Allgather(&mine, 1, MPI_INT, count.data(), 1, MPI_INT, comm);
+  for (int k = 1; k < ranks; ++k) offset[k] = offset[k - 1] + count[k - 1];
+  if (static_cast<std::size_t>(offset[ranks - 1] + count[ranks - 1]) != n)
+    throw std::logic_error("make_reference_set: the ranks' particles are not the set");
+  std::vector<std::int64_t> id(n);
+  std::vector<double> volume(n);
+  MPI_Allgatherv(p.id.data(), mine, MPI_INT64_T, id.data(), count.data(), offset.data(), MPI_INT64_T, comm);
+  MPI_Allgatherv(p.m.data(), mine, MPI_DOUBLE, volume.data(), count.data(), offset.data(), MPI_DOUBLE, comm);
+  r.volume.assign(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) r.volume[static_cast<std::size_t>(id[k])] = volume[k];
   return r;
 }
 
+ReferenceSet make_reference_set(std::vector<Vec3> points, const SphericalKernel& kernel, double radius, double skin,
+                                const DomainDecomposition& decomposition, MPI_Comm comm) {
+  const double search_angle = kernel.support() * (1 + skin) / radius;
+  if (decomposition.halo_angle() < search_angle)
+    throw std::logic_error("make_reference_set: the decomposition's ghost depth is below the search radius");
+  Particles p = at_points(points, radius);
+  ParticleExchange exchange(comm);
+  exchange.select_owned(p, {}, decomposition, radius);
+  exchange.build_ghosts(p, {}, decomposition, search_angle, radius);
+  NeighbourList list;
+  list.build(p, kernel.support(), skin, radius);
+  return make_reference_set(std::move(points), p, list, kernel, radius, comm,
+                            [&](std::vector<double>& x) { exchange.update_ghosts({{&x, 1}}); });
+}
+
+ReferenceSet make_reference_set(std::vector<Vec3> points, const SphericalKernel& kernel, double radius,
+                                double skin) {
+  const DomainDecomposition one_rank(kernel.support() * (1 + skin) / radius, 1);
+  return make_reference_set(std::move(points), kernel, radius, skin, one_rank, MPI_COMM_SELF);
+}
+
 Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& reference,
+                                 const std::vector<std::size_t>& wanted, MPI_Comm comm,
                                  const SphericalKernel& kernel, double radius, double smoothing_length,
                                  double skin, const RemapMethod& method, const std::vector<double>& flow_bottom,
-                                 const std::vector<double>& reference_bottom, RemapOutcome& outcome) {
-  const std::size_t n = reference.points.size();
+                                 const std::vector<double>& wanted_bottom, RemapOutcome& outcome) {
+  const std::size_t n = reference.points.size(), mine = wanted.size();
   const bool topography = !flow_bottom.empty();
   std::vector<Vec3> unit(flow.owned);
   for (std::size_t j = 0; j < flow.owned; ++j) unit[j] = flow.position(j) / radius;
@@ -49,11 +87,23 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
   std::vector<double> surface(flow.owned);
   for (std::size_t j = 0; j < flow.owned; ++j) surface[j] = flow.h[j] + (topography ? flow_bottom[j] : 0.0);
   std::vector<double> u = flow.u, v = flow.v, w = flow.w;
-  if (method.twicing) mls.twice({&surface, &u, &v, &w});
+  if (method.twicing) {
+    // Twiced only where this rank's reference particles read the flow (all
+    // of it when this rank remaps the whole set).
+    std::vector<char> used;
+    if (mine < n) {
+      used.assign(flow.owned, 0);
+      for (std::size_t k : wanted) mls.mark_support(reference.points[k], used);
+    }
+    mls.twice({&surface, &u, &v, &w}, mine < n ? &used : nullptr);
+  }
   std::vector<std::uint32_t> index;
   std::vector<double> weight;
-  Particles fresh = at_points(reference.points, radius);
-  for (std::size_t k = 0; k < n; ++k) {
+  Particles fresh;
+  fresh.resize(mine);
+  fresh.owned = mine;
+  for (std::size_t q = 0; q < mine; ++q) {
+    const std::size_t k = wanted[q];
     if (!mls.weights(reference.points[k], index, weight))
       throw std::runtime_error("remap: no particle of the flow near reference particle " + std::to_string(k));
     double h = 0;
@@ -63,32 +113,61 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
       h += weight[t] * surface[j];
       U += weight[t] * Vec3(u[j], v[j], w[j]);
     }
-    fresh.h[k] = h - (topography ? reference_bottom[k] : 0.0);
-    fresh.set_velocity(k, tangent_part(U, reference.points[k]));
+    fresh.id[q] = static_cast<std::int64_t>(k);
+    fresh.set_position(q, radius * reference.points[k]);
+    fresh.h[q] = h - (topography ? wanted_bottom[q] : 0.0);
+    fresh.set_velocity(q, tangent_part(U, reference.points[k]));
   }
   outcome.fallbacks = mls.fallbacks();
   if (method.summation) {
+    if (mine != n) throw std::logic_error("remap: the summation depth's mass refit needs the whole set on each rank");
     NeighbourList list;
     list.build(fresh, kernel.support(), skin, radius);
     fit_masses(fresh, list, kernel, radius, fresh.h);
   } else {
-    for (std::size_t k = 0; k < n; ++k) fresh.m[k] = reference.volume[k] * fresh.h[k];
+    for (std::size_t q = 0; q < mine; ++q) fresh.m[q] = reference.volume[wanted[q]] * fresh.h[q];
   }
-  // Both totals in id order (the flow's ids are a permutation of 0..n-1):
-  // the same figure on every rank and at every rank count.
-  std::vector<double> old_mass(n, 0.0);
+  // Both totals in id order (the flow's ids are a permutation of 0..n-1,
+  // every rank's new masses are gathered): the same figure on every rank and
+  // at every rank count.
+  std::vector<double> old_mass(n, 0.0), new_mass(n, 0.0);
   for (std::size_t j = 0; j < flow.owned; ++j) old_mass[static_cast<std::size_t>(flow.id[j])] = flow.m[j];
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  const int count_here = static_cast<int>(mine);
+  std::vector<int> count(ranks), offset(ranks, 0);
+  MPI_Allgather(&count_here, 1, MPI_INT, count.data(), 1, MPI_INT, comm);
+  for (int r = 1; r < ranks; ++r) offset[r] = offset[r - 1] + count[r - 1];
+  if (static_cast<std::size_t>(offset[ranks - 1] + count[ranks - 1]) != n)
+    throw std::logic_error("remap: the ranks' wanted particles are not the reference set");
+  std::vector<std::int64_t> ids(n);
+  std::vector<double> masses(n);
+  MPI_Allgatherv(fresh.id.data(), count_here, MPI_INT64_T, ids.data(), count.data(), offset.data(), MPI_INT64_T,
+                 comm);
+  MPI_Allgatherv(fresh.m.data(), count_here, MPI_DOUBLE, masses.data(), count.data(), offset.data(), MPI_DOUBLE,
+                 comm);
+  for (std::size_t k = 0; k < n; ++k) new_mass[static_cast<std::size_t>(ids[k])] = masses[k];
   double before = 0, after = 0;
   for (std::size_t k = 0; k < n; ++k) {
     before += old_mass[k];
-    after += fresh.m[k];
+    after += new_mass[k];
   }
   outcome.mass_scale = before / after;
-  for (std::size_t k = 0; k < n; ++k) {
-    fresh.m[k] *= outcome.mass_scale;
-    if (!method.summation) fresh.h[k] *= outcome.mass_scale;
+  for (std::size_t q = 0; q < mine; ++q) {
+    fresh.m[q] *= outcome.mass_scale;
+    if (!method.summation) fresh.h[q] *= outcome.mass_scale;
   }
   return fresh;
+}
+
+Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& reference,
+                                 const SphericalKernel& kernel, double radius, double smoothing_length,
+                                 double skin, const RemapMethod& method, const std::vector<double>& flow_bottom,
+                                 const std::vector<double>& reference_bottom, RemapOutcome& outcome) {
+  std::vector<std::size_t> all(reference.points.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  return remap_to_reference_set(flow, reference, all, MPI_COMM_SELF, kernel, radius, smoothing_length, skin, method,
+                                flow_bottom, reference_bottom, outcome);
 }
 
 } // namespace sphsw

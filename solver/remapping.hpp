@@ -18,6 +18,7 @@
 // scale factor is recorded (it measures the reconstruction's mass error).
 #pragma once
 
+#include "solver/domain_decomposition.hpp"
 #include "solver/kernel.hpp"
 #include "solver/mass_fit.hpp"
 #include "solver/particle_set.hpp"
@@ -35,9 +36,23 @@ struct ReferenceSet {
 };
 
 // 'points': the run's initial set (particle_set.hpp initial_points), so a
-// jittered run keeps its disorder through the remaps.
+// jittered run keeps its disorder through the remaps. The volume fit is
+// parallel: each rank fits the rows of the points that 'decomposition'
+// gives it (ghost depth at least the support times 1 + skin), and the
+// volumes are then gathered on every rank, since every rank remaps the
+// whole set. Collective over comm; the volumes are bitwise the same at any
+// rank count (mass_fit.hpp).
+ReferenceSet make_reference_set(std::vector<Vec3> points, const SphericalKernel& kernel, double radius, double skin,
+                                const DomainDecomposition& decomposition, MPI_Comm comm);
+// The same on this rank alone.
 ReferenceSet make_reference_set(std::vector<Vec3> points, const SphericalKernel& kernel, double radius,
                                 double skin);
+// The same from this rank's particles already at the set's points (owned,
+// then ghosts: id k at radius * points[k]) and their neighbour list, as at a
+// run's start; their masses are set to the volumes.
+ReferenceSet make_reference_set(std::vector<Vec3> points, Particles& at_points, const NeighbourList& list,
+                                const SphericalKernel& kernel, double radius, MPI_Comm comm,
+                                const GhostRefresh& refresh_ghosts);
 
 struct RemapOutcome {
   double mass_scale = 1; // M_old / M_new, applied
@@ -53,7 +68,7 @@ struct RemapMethod {
 
 // 'flow': every particle of the flow (replicated, owned == size, any order).
 // Returns the new particles at the reference set in id order (owned == size),
-// with h, u and m.
+// with h, u and m. On this rank alone: the whole set.
 // With topography, 'flow_bottom' (flow order) and 'reference_bottom' (id
 // order) hold hs: the free surface h + hs is reconstructed, not h, because
 // it is the smooth field (W5's h has the cone's kinks), and a lake at rest
@@ -62,5 +77,20 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
                                  const SphericalKernel& kernel, double radius, double smoothing_length,
                                  double skin, const RemapMethod& method, const std::vector<double>& flow_bottom,
                                  const std::vector<double>& reference_bottom, RemapOutcome& outcome);
+
+// The same for this rank's share of the reference set: the particles of
+// the ids 'wanted', in that order (owned == wanted.size()), with
+// 'wanted_bottom' their hs. Each value is computed as above, bit for bit,
+// from the whole flow (still replicated: the MLS of a reference particle
+// reads the flow within its support, and twicing the flow within the
+// support of those), but each rank reconstructs only its own particles and
+// twices only the flow they read. Collective over comm: the ranks' wanted
+// ids together are the set, once each, and the mass totals are over all of
+// them. Not for the summation depth, whose mass refit needs the whole set.
+Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& reference,
+                                 const std::vector<std::size_t>& wanted, MPI_Comm comm,
+                                 const SphericalKernel& kernel, double radius, double smoothing_length,
+                                 double skin, const RemapMethod& method, const std::vector<double>& flow_bottom,
+                                 const std::vector<double>& wanted_bottom, RemapOutcome& outcome);
 
 } // namespace sphsw

@@ -26,6 +26,20 @@ void add_int128(void* in, void* inout, int* len, MPI_Datatype*) {
   }
 }
 
+// static_cast<int128>(x) for |x| < 2^96, without the library's software
+// conversion (__fixunsdfti, a tenth of the set-up's time at N = 163842 when
+// the mass fit's conjugate gradients summed through it): below 2^63 the
+// hardware truncation; above it x is an integer (its ulp is at least 2^11),
+// split exactly into x = hi 2^40 + lo (hi has at most 53 significant bits,
+// and x - hi 2^40 is representable, so the subtraction is exact). The same
+// integer, bit for bit.
+inline int128 truncate_to_int128(double x) {
+  if (std::abs(x) < 0x1p63) return static_cast<std::int64_t>(x);
+  const double hi = std::trunc(x * 0x1p-40);
+  return static_cast<int128>(static_cast<std::int64_t>(hi)) * (int128{1} << 40) +
+         static_cast<std::int64_t>(x - hi * 0x1p40);
+}
+
 } // namespace
 
 std::vector<double> reproducible_sums(const std::vector<std::vector<double>>& terms, MPI_Comm comm) {
@@ -51,7 +65,14 @@ std::vector<double> reproducible_sums(const std::vector<std::vector<double>>& te
     if (largest[k] == 0 || counts_all[k] > 0) continue;
     std::frexp(largest[k], &exponent[k]); // largest < 2^exponent
     const int shift = fraction_bits - exponent[k];
-    for (double t : terms[k]) sums[k] += static_cast<int128>(std::ldexp(t, shift)); // exact scaling, truncation
+    // Exact scaling (a product by 2^shift is the correctly rounded t 2^shift,
+    // as ldexp's is, while the factor is a normal double), then truncation.
+    if (shift > -1000 && shift < 1000) {
+      const double scale = std::ldexp(1.0, shift);
+      for (double t : terms[k]) sums[k] += truncate_to_int128(t * scale);
+    } else {
+      for (double t : terms[k]) sums[k] += truncate_to_int128(std::ldexp(t, shift));
+    }
   }
   MPI_Datatype int128_type;
   MPI_Type_contiguous(16, MPI_BYTE, &int128_type);

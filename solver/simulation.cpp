@@ -32,26 +32,34 @@ Simulation::Simulation(const Case& c, SimulationSettings s)
 
 InitialisationReport Simulation::initialise() {
   InitialisationReport report;
+  double clock = MPI_Wtime();
+  const double started = clock;
+  auto lap = [&](double& into) {
+    const double now = MPI_Wtime();
+    into += now - clock;
+    clock = now;
+  };
   const auto points = initial_points(settings_.particles, settings_.point_set, settings_.jitter, settings_.jitter_seed);
-  report.point_quality = point_set_quality(points);
+  report.point_quality = point_set_quality(points, settings_.communicator);
   const std::size_t n = points.size();
   global_particles_ = n;
-  // The whole set on every rank (replicated): the ids, the mass fit and so
-  // the initial state do not depend on the rank count.
+  report.smoothing_length = H_;
+  report.support = kernel_->support();
+  // The whole set's positions on every rank (cheap: a formula per point), so
+  // that the ids do not depend on the rank count; everything else is
+  // computed by each rank for its own particles and their ghosts.
   p_.resize(n);
   p_.owned = n;
   for (std::size_t i = 0; i < n; ++i) {
     p_.id[i] = static_cast<std::int64_t>(i);
-    const Vec3 X = radius_ * points[i];
-    p_.set_position(i, X);
-    p_.set_velocity(i, tangent_part(case_.velocity(X), points[i]));
+    p_.set_position(i, radius_ * points[i]);
   }
   order_by_cell(points);
-  list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
-  report.smoothing_length = H_;
-  report.support = kernel_->support();
+  lap(report.seconds.points);
   if (!terms_.momentum) {
     // Advection only: the tracer is carried, not summed; no masses to fit.
+    // (Replicated still: no pair sums follow, only this neighbour count.)
+    list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
     volume_.assign(n, 4 * std::numbers::pi * radius_ * radius_ / static_cast<double>(n));
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 X = p_.position(i);
@@ -67,24 +75,33 @@ InitialisationReport Simulation::initialise() {
     distribute({{&volume_, 1}});
     return report;
   }
+  distribute({});
+  // Owned and ghost particles alike: a ghost's values are its owner's, from
+  // the same functions at the same position.
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const Vec3 X = p_.position(i);
+    p_.set_velocity(i, tangent_part(case_.velocity(X), points[static_cast<std::size_t>(p_.id[i])]));
+    p_.h[i] = case_.depth(X);
+  }
+  lap(report.seconds.distribute);
   const bool continuity = settings_.scheme.depth == DepthEquation::continuity;
+  const GhostRefresh refresh = [&](std::vector<double>& x) { exchange_->update_ghosts({{&x, 1}}); };
+  // The particles sit at the reference set now: its volumes are fitted on
+  // them, with their lists.
   if (continuity || settings_.scheme.remap_every > 0)
-    reference_ = make_reference_set(initial_points(n, settings_.point_set, settings_.jitter, settings_.jitter_seed),
-                                    *kernel_, radius_, settings_.scheme.skin);
+    reference_ = make_reference_set(points, p_, list_, *kernel_, radius_, settings_.communicator, refresh);
   if (continuity) {
     // The depth is carried, so it starts exact; m_i = V_i h_i.
-    for (std::size_t i = 0; i < n; ++i) {
-      p_.h[i] = case_.depth(p_.position(i));
+    for (std::size_t i = 0; i < p_.size(); ++i)
       p_.m[i] = reference_.volume[static_cast<std::size_t>(p_.id[i])] * p_.h[i];
-    }
     report.mass_fit = reference_.volume_fit;
   } else {
-    std::vector<double> target(n);
-    for (std::size_t i = 0; i < n; ++i) target[i] = case_.depth(p_.position(i));
-    report.mass_fit = fit_masses(p_, list_, *kernel_, radius_, target);
+    report.mass_fit = fit_masses(p_, list_, *kernel_, radius_, p_.h, settings_.communicator, refresh);
   }
-  distribute({});
+  lap(report.seconds.fit);
   evaluate_initial_forces(true);
+  lap(report.seconds.forces);
+  report.seconds.total = clock - started;
   unsigned long long pairs = geometry_.pairs();
   MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
   report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
@@ -145,7 +162,8 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
   distribute(fields);
   if (settings_.scheme.depth == DepthEquation::continuity || settings_.scheme.remap_every > 0)
     reference_ = make_reference_set(initial_points(n, settings_.point_set, settings_.jitter, settings_.jitter_seed),
-                                    *kernel_, radius_, settings_.scheme.skin);
+                                    *kernel_, radius_, settings_.scheme.skin, *decomposition_,
+                                    settings_.communicator);
   std::vector<double> depth; // the pair geometry (and count) only: h is the snapshot's
   summation_depth(p_, list_, *kernel_, radius_, geometry_, depth);
   if (settings_.scheme.gradient == PressureGradient::least_squares) {
@@ -305,8 +323,9 @@ void Simulation::evaluate_initial_forces(bool want_vorticity) {
 }
 
 void Simulation::remap(bool want_vorticity) {
-  // Every particle on every rank, in id order (replicated, like the set-up):
-  // the new state then does not depend on the decomposition.
+  // Every particle of the flow on every rank, in id order (each new value
+  // reads the flow within its MLS support, two supports with twicing): the
+  // new state then does not depend on the decomposition.
   const auto fields = particle_fields(p_);
   std::vector<std::int64_t> ids;
   std::vector<std::vector<double>> g;
@@ -325,23 +344,55 @@ void Simulation::remap(bool want_vorticity) {
   flow.id = ids;
   std::vector<double>* into[] = {&flow.x, &flow.y, &flow.z, &flow.u, &flow.v, &flow.w, &flow.m, &flow.h};
   for (std::size_t k = 0; k < fields.size(); ++k) *into[k] = std::move(g[k]);
-  std::vector<double> flow_bottom, reference_bottom;
-  if (terms_.topography) {
+  std::vector<double> flow_bottom;
+  if (terms_.topography)
     for (std::size_t j = 0; j < n; ++j) flow_bottom.push_back(case_.topography(flow.position(j)));
-    for (const Vec3& q : reference_.points) reference_bottom.push_back(case_.topography(radius_ * q));
-  }
   RemapOutcome outcome;
   RemapMethod method;
   method.degree = settings_.scheme.remap_degree;
   method.twicing = settings_.scheme.remap_interpolation == RemapInterpolation::twicing;
   method.summation = settings_.scheme.depth == DepthEquation::summation;
-  p_ = remap_to_reference_set(flow, reference_, *kernel_, radius_, H_, settings_.scheme.skin, method, flow_bottom,
-                              reference_bottom, outcome);
+  auto bottom_at = [&](const std::vector<std::size_t>& ids_wanted) {
+    std::vector<double> b;
+    if (terms_.topography)
+      for (std::size_t k : ids_wanted) b.push_back(case_.topography(radius_ * reference_.points[k]));
+    return b;
+  };
   ++remaps_;
-  remap_mass_correction_ = std::max(remap_mass_correction_, std::abs(1.0 - outcome.mass_scale));
-  order_by_cell(reference_.points);
   lagged_ready_ = false;
-  distribute({});
+  if (method.summation) {
+    // The mass refit of the summation depth solves over the whole new set:
+    // every rank remaps all of it, then keeps its own.
+    std::vector<std::size_t> all(n);
+    std::iota(all.begin(), all.end(), std::size_t{0});
+    p_ = remap_to_reference_set(flow, reference_, *kernel_, radius_, H_, settings_.scheme.skin, method, flow_bottom,
+                                bottom_at(all), outcome);
+    order_by_cell(reference_.points);
+    distribute({});
+  } else {
+    // Each rank reconstructs the reference particles it will own. After a
+    // remap the particles are the reference set, so the decomposition is
+    // always the one its cell counts give (what distribute() computes):
+    // kept from the first remap.
+    if (!reference_decomposition_) {
+      reference_decomposition_ = std::make_unique<DomainDecomposition>(search_angle(), exchange_->ranks());
+      std::vector<std::int64_t> count(reference_decomposition_->cells().cell_count(), 0);
+      // The unit vectors as distribute() computes them, X / a, to the bit.
+      auto unit = [&](std::size_t k) -> Vec3 { return (radius_ * reference_.points[k]) / radius_; };
+      for (std::size_t k = 0; k < n; ++k) ++count[reference_decomposition_->cells().cell_of(unit(k))];
+      reference_decomposition_->balance(count);
+      for (std::size_t k = 0; k < n; ++k)
+        if (reference_decomposition_->owner_of(unit(k)) == exchange_->rank()) reference_owned_.push_back(k);
+    }
+    p_ = remap_to_reference_set(flow, reference_, reference_owned_, settings_.communicator, *kernel_, radius_, H_,
+                                settings_.scheme.skin, method, flow_bottom, bottom_at(reference_owned_), outcome);
+    decomposition_ = std::make_unique<DomainDecomposition>(*reference_decomposition_);
+    // Nothing moves; migrate() puts the owned particles in curve order.
+    exchange_->migrate(p_, {}, *decomposition_, radius_);
+    exchange_->build_ghosts(p_, {}, *decomposition_, search_angle(), radius_);
+    list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_, true);
+  }
+  remap_mass_correction_ = std::max(remap_mass_correction_, std::abs(1.0 - outcome.mass_scale));
   evaluate_initial_forces(want_vorticity);
 }
 

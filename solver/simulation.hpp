@@ -25,8 +25,10 @@
 // of the domain decomposition and holds ghost copies of the others' within
 // the search radius. Every pair sum runs over neighbours in global-id order
 // and every global sum is reproducible_sums(), so the state is bitwise the
-// same at any rank count. The particle set and the mass fit are computed on
-// every rank from the whole set (replicated), then each keeps its own.
+// same at any rank count. At set-up every rank computes the whole set's
+// positions (a formula per point) and keeps its own with their ghosts; the
+// volume or mass fit and the first forces are then parallel (each rank its
+// rows). The remap is replicated: every rank reconstructs the whole set.
 #pragma once
 
 #include "cases/case.hpp"
@@ -68,8 +70,19 @@ struct SimulationSettings {
   int rebalance_every = 10; // neighbour-list rebuilds between load re-balancing
 };
 
+// Wall seconds of the set-up's parts on this rank (MPI_Wtime): what the
+// performance issue's set-up target is measured on.
+struct SetupSeconds {
+  double points = 0;     // the particle set and its spacing figures
+  double fit = 0;        // the volume (or mass) fit, with its neighbour lists
+  double distribute = 0; // ownership, ghosts and the local neighbour lists
+  double forces = 0;     // the first pair geometry, weights and forces
+  double total = 0;
+};
+
 struct InitialisationReport {
   PointSetQuality point_quality;
+  SetupSeconds seconds;
   MassFitReport mass_fit;
   double mean_neighbours = 0; // within the support, self excluded
   double smoothing_length = 0, support = 0;
@@ -108,6 +121,7 @@ public:
   std::size_t global_particles() const { return global_particles_; }
   int rank() const { return exchange_->rank(); }
   int ranks() const { return exchange_->ranks(); }
+  MPI_Comm communicator() const { return exchange_->communicator(); }
   // Communication figures of this rank, and the rebuilds and re-balancings.
   ExchangeStatistics exchange_statistics() const { return exchange_->statistics(); }
   long rebuilds() const { return rebuilds_; }
@@ -186,6 +200,10 @@ private:
   std::vector<double> volume_;       // advection-only cases: V_i
   std::vector<double> summed_depth_, divergence_; // continuity depth: scratch
   ReferenceSet reference_;           // when remapping or carrying the depth
+  // The decomposition of the reference set and this rank's ids in it, from
+  // the first remap on (the continuity depth's remaps are parallel).
+  std::unique_ptr<DomainDecomposition> reference_decomposition_;
+  std::vector<std::size_t> reference_owned_;
   long remaps_ = 0;
   // Disorder measured just before the remap of step disorder_step_ (-1: none).
   DiagnosticRecord disorder_before_remap_;

@@ -293,6 +293,7 @@ struct RunOutcome {
   double end_day = 0;
   long first_step = 0;    // the simulation's step count where this run began
   double start_time = 0;  // [s], where it began (a resumed run: the original's)
+  double setup_seconds = 0; // wall time of the initialisation (0 for a resumed run)
 };
 
 // The simulation from its initial state (or the restart's) to the last
@@ -320,7 +321,11 @@ void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk
     run.resume->state = ParticleSnapshot{};
     if (run.restart) run.restart->state = ParticleSnapshot{};
   } else {
+    const double started = MPI_Wtime();
     out.init = run.restart ? sim.initialise(run.restart->state) : sim.initialise();
+    // The slowest rank's: the set-up ends for the run when it ends there.
+    out.setup_seconds = MPI_Wtime() - started;
+    MPI_Allreduce(MPI_IN_PLACE, &out.setup_seconds, 1, MPI_DOUBLE, MPI_MAX, sim.communicator());
     out.first_step = sim.steps();
     schedule.start_time = out.start_time = sim.time();
     schedule.first_step = sim.steps();
@@ -336,6 +341,11 @@ void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk
                  run.test_case->label().c_str(), sim.global_particles(), point_set_kinds.name(s.point_set).c_str(),
                  out.init.smoothing_length / 1e3, out.init.mean_neighbours, out.init.point_quality.ratio(),
                  out.init.mass_fit.iterations, out.init.mass_fit.max_relative_error, sim.ranks());
+    const SetupSeconds& t = out.init.seconds;
+    if (!run.resume && !run.restart)
+      std::fprintf(stderr,
+                   "sphsw: set-up %.2f s (points %.2f, fit %.2f, distribution %.2f, first forces %.2f on rank 0)\n",
+                   out.setup_seconds, t.points, t.fit, t.distribute, t.forces);
   }
   for (double d : run.output_days) schedule.output_times.push_back(d * earth::day);
   schedule.diagnostics_every = run.settings.diagnostics_every;
@@ -387,6 +397,7 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   if (run.resume) a.text["resumed_from"] = run.checkpoint; // after a kill: the same run, bitwise
   a.numbers["time_step"] = out.summary.mean_time_step;
   a.numbers["mass_fit_depth_error"] = out.init.mass_fit.max_relative_error;
+  if (!run.resume) a.numbers["setup_seconds"] = out.setup_seconds;
   format::add_run_end(a, out.end_day, out.summary.steps);
   a.numbers["days"] = out.end_day; // the same as run_days, for readers of files before run_days
   return a;

@@ -68,6 +68,13 @@ TEST(ReproducibleSum, IndependentOfOrderAndOfTheSplitOverRanks) {
   // And it is a good sum: exact for integers that cancel in double arithmetic.
   const std::vector<double> cancelling = {1e16, 1.0, -1e16, 1.0};
   EXPECT_EQ(reproducible_sums({cancelling}, MPI_COMM_SELF)[0], 2.0);
+  // Terms whose scaled integers pass 2^63 (here 2^95 + 2^43 and -2^95, the
+  // largest term setting 2^96): their low bits must survive the conversion
+  // to 128 bits, or the sum would be 0 instead of 2^18.
+  const std::vector<double> wide = {0x1p70 + 0x1p18, -0x1p70};
+  EXPECT_EQ(reproducible_sums({wide}, MPI_COMM_SELF)[0], 0x1p18);
+  const std::vector<double> wide_negative = {-0x1p70 - 0x1p18, 0x1p70};
+  EXPECT_EQ(reproducible_sums({wide_negative}, MPI_COMM_SELF)[0], -0x1p18);
 }
 
 TEST(ReproducibleSum, NonFiniteTermGivesNaNOnEveryRank) {
@@ -154,6 +161,30 @@ TEST(ParticleExchange, GhostsHoldEveryParticleWithinTheSearchRadius) {
   for (std::size_t k = 0; k < owned; ++k) p.h[k] = 10.0 * p.id[k];
   x.update_ghosts({{&p.h, 1}});
   for (std::size_t k = owned; k < p.size(); ++k) ASSERT_EQ(p.h[k], 10.0 * p.id[k]);
+}
+
+TEST(ReferenceSet, ParallelVolumeFitIsBitwiseTheSerialOne) {
+  // The set-up's volume fit (distributed conjugate gradients, ghosts
+  // refreshed every iteration, reproducible dot products) against the same
+  // fit of the whole set on this rank alone; and the point-set figures.
+  const auto points = quasi_uniform_points(2562, PointSetKind::automatic);
+  const double radius = 6.371e6, skin = 0.3;
+  const double spacing = radius * std::sqrt(4 * std::numbers::pi / static_cast<double>(points.size()));
+  const SphericalKernel kernel(KernelShape::wendland_c2, 2 * spacing, radius);
+  const ReferenceSet serial = make_reference_set(points, kernel, radius, skin);
+  const DomainDecomposition d(kernel.support() * (1 + skin) / radius, world_size());
+  const ReferenceSet parallel = make_reference_set(points, kernel, radius, skin, d, MPI_COMM_WORLD);
+  ASSERT_EQ(parallel.volume.size(), points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) ASSERT_TRUE(same_bits(parallel.volume[k], serial.volume[k])) << k;
+  EXPECT_EQ(parallel.volume_fit.iterations, serial.volume_fit.iterations);
+  EXPECT_TRUE(same_bits(parallel.volume_fit.max_relative_error, serial.volume_fit.max_relative_error));
+  // The fit did its job: sum_j V_j W_ij = 1 to the solver's tolerance (1e-14
+  // relative residual; 1e-12 for the conditioning of A, as the serial test).
+  EXPECT_LT(serial.volume_fit.max_relative_error, 1e-12);
+  const PointSetQuality a = point_set_quality(points), b = point_set_quality(points, MPI_COMM_WORLD);
+  EXPECT_TRUE(same_bits(a.min_nearest, b.min_nearest));
+  EXPECT_TRUE(same_bits(a.mean_nearest, b.mean_nearest));
+  EXPECT_TRUE(same_bits(a.max_nearest, b.max_nearest));
 }
 
 namespace {
