@@ -96,11 +96,17 @@ public:
       column(9) = Y * column(5);
     }
     WP = P.array().colwise() * Eigen::Map<const Eigen::ArrayXd>(w, static_cast<Eigen::Index>(n));
-    // The lower triangle of G = P^T (W P): one dot product over the
-    // samples per entry.
+    // G = P^T (W P) holds only the weighted moments sum_k w_k xi^p eta^q,
+    // G(a, b) that of the exponents of term a plus those of term b: each
+    // distinct moment is one dot product over the samples (25 for the 45
+    // entries of the cubic fit's lower triangle, 15 for the 21 of the
+    // quadratic one with its constant), then copied to its entries.
+    double moment[moments.count];
+    for (int m = 0; m < moments.count; ++m)
+      moment[m] = P.col(moments.column[m]).dot(WP.col(moments.weighted_column[m]));
     Matrix G;
     for (int b = 0; b < terms; ++b)
-      for (int a = b; a < terms; ++a) G(a, b) = P.col(a).dot(WP.col(b));
+      for (int a = b; a < terms; ++a) G(a, b) = moment[moments.of_entry[a][b]];
     return factorise(G);
   }
 
@@ -127,6 +133,45 @@ public:
   static constexpr int eta_term() { return 2 - first; }
 
 private:
+  // Exponents (of xi, of eta) of the basis terms, in the basis's order.
+  static constexpr int xi_power(int t) {
+    int d = 0;
+    while ((d + 1) * (d + 2) / 2 <= t + first) ++d;
+    return d - (t + first - d * (d + 1) / 2);
+  }
+  static constexpr int eta_power(int t) {
+    int d = 0;
+    while ((d + 1) * (d + 2) / 2 <= t + first) ++d;
+    return t + first - d * (d + 1) / 2;
+  }
+  // The distinct moments of G's lower triangle, each with the first entry
+  // (a, b), a >= b in column order, that has it: P column a, W P column b.
+  struct MomentTable {
+    int count = 0;
+    int column[terms * terms] = {}, weighted_column[terms * terms] = {};
+    int of_entry[terms][terms] = {};
+  };
+  static constexpr MomentTable moment_table() {
+    MomentTable t;
+    int p[terms * terms] = {}, q[terms * terms] = {};
+    for (int b = 0; b < terms; ++b)
+      for (int a = b; a < terms; ++a) {
+        const int pa = xi_power(a) + xi_power(b), qa = eta_power(a) + eta_power(b);
+        int m = 0;
+        while (m < t.count && !(p[m] == pa && q[m] == qa)) ++m;
+        if (m == t.count) {
+          p[m] = pa;
+          q[m] = qa;
+          t.column[m] = a;
+          t.weighted_column[m] = b;
+          ++t.count;
+        }
+        t.of_entry[a][b] = m;
+      }
+    return t;
+  }
+  static constexpr MomentTable moments = moment_table();
+
   // G = L L^T (Cholesky) from G's lower triangle, fixed-size loops that
   // unroll: G is symmetric positive semi-definite by construction, and
   // definite exactly when the fit is determined. False when a pivot is not
