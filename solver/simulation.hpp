@@ -28,7 +28,8 @@
 // same at any rank count. At set-up every rank computes the whole set's
 // positions (a formula per point) and keeps its own with their ghosts; the
 // volume or mass fit and the first forces are then parallel (each rank its
-// rows). The remap is replicated: every rank reconstructs the whole set.
+// rows). At a remap every rank gathers the whole flow and reconstructs its
+// own reference particles from it (remapping.hpp).
 #pragma once
 
 #include "cases/case.hpp"
