@@ -8,6 +8,7 @@
 
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace sphsw {
 
@@ -25,6 +26,26 @@ Particles at_points(const std::vector<Vec3>& points, double radius) {
   return p;
 }
 
+// The first 'mine' values of every rank, with their ids, on every rank and
+// placed by id (ids 0..n-1, each held by exactly one rank). Collective.
+std::vector<double> gathered_by_id(const std::vector<std::int64_t>& id, const std::vector<double>& value,
+                                   std::size_t mine, std::size_t n, MPI_Comm comm, const char* caller) {
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  const int here = static_cast<int>(mine);
+  std::vector<int> count(ranks), offset(ranks, 0);
+  MPI_Allgather(&here, 1, MPI_INT, count.data(), 1, MPI_INT, comm);
+  for (int r = 1; r < ranks; ++r) offset[r] = offset[r - 1] + count[r - 1];
+  if (static_cast<std::size_t>(offset[ranks - 1] + count[ranks - 1]) != n)
+    throw std::logic_error(std::string(caller) + ": the ranks' particles are not the reference set");
+  std::vector<std::int64_t> ids(n);
+  std::vector<double> values(n), placed(n, 0.0);
+  MPI_Allgatherv(id.data(), here, MPI_INT64_T, ids.data(), count.data(), offset.data(), MPI_INT64_T, comm);
+  MPI_Allgatherv(value.data(), here, MPI_DOUBLE, values.data(), count.data(), offset.data(), MPI_DOUBLE, comm);
+  for (std::size_t k = 0; k < n; ++k) placed[static_cast<std::size_t>(ids[k])] = values[k];
+  return placed;
+}
+
 } // namespace
 
 ReferenceSet make_reference_set(std::vector<Vec3> points, Particles& p, const NeighbourList& list,
@@ -34,21 +55,7 @@ ReferenceSet make_reference_set(std::vector<Vec3> points, Particles& p, const Ne
   r.points = std::move(points);
   const std::size_t n = r.points.size();
   r.volume_fit = fit_masses(p, list, kernel, radius, std::vector<double>(p.owned, 1.0), comm, refresh_ghosts);
-  // Every rank's volumes to every rank, placed by id.
-  int ranks = 1;
-  MPI_Comm_size(comm, &ranks);
-  const int mine = static_cast<int>(p.owned);
-  std::vector<int> count(ranks), offset(ranks, 0);
-  MPI_Allgather(&mine, 1, MPI_INT, count.data(), 1, MPI_INT, comm);
-  for (int k = 1; k < ranks; ++k) offset[k] = offset[k - 1] + count[k - 1];
-  if (static_cast<std::size_t>(offset[ranks - 1] + count[ranks - 1]) != n)
-    throw std::logic_error("make_reference_set: the ranks' particles are not the set");
-  std::vector<std::int64_t> id(n);
-  std::vector<double> volume(n);
-  MPI_Allgatherv(p.id.data(), mine, MPI_INT64_T, id.data(), count.data(), offset.data(), MPI_INT64_T, comm);
-  MPI_Allgatherv(p.m.data(), mine, MPI_DOUBLE, volume.data(), count.data(), offset.data(), MPI_DOUBLE, comm);
-  r.volume.assign(n, 0.0);
-  for (std::size_t k = 0; k < n; ++k) r.volume[static_cast<std::size_t>(id[k])] = volume[k];
+  r.volume = gathered_by_id(p.id, p.m, p.owned, n, comm, "make_reference_set");
   return r;
 }
 
@@ -130,23 +137,9 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
   // Both totals in id order (the flow's ids are a permutation of 0..n-1,
   // every rank's new masses are gathered): the same figure on every rank and
   // at every rank count.
-  std::vector<double> old_mass(n, 0.0), new_mass(n, 0.0);
+  std::vector<double> old_mass(n, 0.0);
   for (std::size_t j = 0; j < flow.owned; ++j) old_mass[static_cast<std::size_t>(flow.id[j])] = flow.m[j];
-  int ranks = 1;
-  MPI_Comm_size(comm, &ranks);
-  const int count_here = static_cast<int>(mine);
-  std::vector<int> count(ranks), offset(ranks, 0);
-  MPI_Allgather(&count_here, 1, MPI_INT, count.data(), 1, MPI_INT, comm);
-  for (int r = 1; r < ranks; ++r) offset[r] = offset[r - 1] + count[r - 1];
-  if (static_cast<std::size_t>(offset[ranks - 1] + count[ranks - 1]) != n)
-    throw std::logic_error("remap: the ranks' wanted particles are not the reference set");
-  std::vector<std::int64_t> ids(n);
-  std::vector<double> masses(n);
-  MPI_Allgatherv(fresh.id.data(), count_here, MPI_INT64_T, ids.data(), count.data(), offset.data(), MPI_INT64_T,
-                 comm);
-  MPI_Allgatherv(fresh.m.data(), count_here, MPI_DOUBLE, masses.data(), count.data(), offset.data(), MPI_DOUBLE,
-                 comm);
-  for (std::size_t k = 0; k < n; ++k) new_mass[static_cast<std::size_t>(ids[k])] = masses[k];
+  const std::vector<double> new_mass = gathered_by_id(fresh.id, fresh.m, mine, n, comm, "remap");
   double before = 0, after = 0;
   for (std::size_t k = 0; k < n; ++k) {
     before += old_mass[k];

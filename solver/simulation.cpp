@@ -33,7 +33,6 @@ Simulation::Simulation(const Case& c, SimulationSettings s)
 InitialisationReport Simulation::initialise() {
   InitialisationReport report;
   double clock = MPI_Wtime();
-  const double started = clock;
   auto lap = [&](double& into) {
     const double now = MPI_Wtime();
     into += now - clock;
@@ -101,7 +100,6 @@ InitialisationReport Simulation::initialise() {
   lap(report.seconds.fit);
   evaluate_initial_forces(true);
   lap(report.seconds.forces);
-  report.seconds.total = clock - started;
   unsigned long long pairs = geometry_.pairs();
   MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
   report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
@@ -365,8 +363,8 @@ void Simulation::remap(bool want_vorticity) {
     // every rank remaps all of it, then keeps its own.
     std::vector<std::size_t> all(n);
     std::iota(all.begin(), all.end(), std::size_t{0});
-    p_ = remap_to_reference_set(flow, reference_, *kernel_, radius_, H_, settings_.scheme.skin, method, flow_bottom,
-                                bottom_at(all), outcome);
+    p_ = remap_to_reference_set(flow, reference_, all, MPI_COMM_SELF, *kernel_, radius_, H_, settings_.scheme.skin,
+                                method, flow_bottom, bottom_at(all), outcome);
     order_by_cell(reference_.points);
     distribute({});
   } else {

@@ -78,7 +78,6 @@ struct SetupSeconds {
   double fit = 0;        // the volume (or mass) fit, with its neighbour lists
   double distribute = 0; // ownership, ghosts and the local neighbour lists
   double forces = 0;     // the first pair geometry, weights and forces
-  double total = 0;
 };
 
 struct InitialisationReport {
