@@ -18,6 +18,11 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # it is a call the compiler cannot vectorise (the pair loops,
 # docs/performance.md). Results are unchanged: IEEE sqrt is exact either way.
 add_compile_options(-fno-math-errno)
+# No fused multiply-adds: the pair passes are compiled for several
+# instruction sets and chosen at run time (solver/instruction_set.hpp), and
+# give the same results on each only if no set contracts a * b + c into one
+# rounding. The baseline (SSE2) has no FMA, so its results are unchanged.
+add_compile_options(-ffp-contract=off)
 if(SPHSW_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -8,6 +8,7 @@ add_library(sphsw_solver STATIC
   reproducible_sum.cpp
   neighbour_list.cpp
   particles.cpp
+  instruction_set.cpp
   pair_interactions.cpp
   mls_reconstruction.cpp
   remapping.cpp

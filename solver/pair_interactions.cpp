@@ -1,17 +1,24 @@
 #include "solver/pair_interactions.hpp"
 
 #include "solver/geometry.hpp"
+#include "solver/gradient_fit_batch.hpp"
 #include "solver/local_polynomial_fit.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace sphsw {
 
 void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
                      double radius, PairGeometry& g, std::vector<double>& depth) {
+  summation_depth(p, list, kernel, radius, g, depth, instruction_set_in_use());
+}
+
+void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
+                     double radius, PairGeometry& g, std::vector<double>& depth, InstructionSet set) {
   g.start.assign(p.owned + 1, 0);
   g.index.clear();
   g.cos_angle.clear();
@@ -33,93 +40,204 @@ void summation_depth(const Particles& p, const NeighbourList& list, const Spheri
   // the kernel of the compacted pairs are computed without branches, so
   // that they vectorise; pairs beyond the chord series' range (coarse sets,
   // N below about 3000) are redone with asin.
-  std::vector<std::uint32_t> inside;
-  std::vector<double> chord2, arc, sine, cosine, w, dw;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
-    const std::size_t listed = list.start[i + 1] - list.start[i];
-    inside.resize(listed);
-    chord2.resize(listed);
-    std::size_t n = 0;
-    double farthest2 = 0;
-    for (std::size_t k = list.start[i]; k < list.start[i + 1]; ++k) {
-      const std::uint32_t j = list.index[k];
-      const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      inside[n] = j;
-      chord2[n] = d2;
-      const bool in_support = d2 < chord2_max;
-      farthest2 = in_support ? std::max(farthest2, d2) : farthest2;
-      n += in_support;
+  // Every loop is element by element or a sum in pair order, so the
+  // results are the same on each instruction set.
+  with_instruction_set(set, [&] {
+    std::vector<std::uint32_t> inside;
+    std::vector<double> chord2, arc, sine, cosine, w, dw;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
+      const std::size_t listed = list.start[i + 1] - list.start[i];
+      inside.resize(listed);
+      chord2.resize(listed);
+      std::size_t n = 0;
+      double farthest2 = 0;
+      for (std::size_t k = list.start[i]; k < list.start[i + 1]; ++k) {
+        const std::uint32_t j = list.index[k];
+        const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        inside[n] = j;
+        chord2[n] = d2;
+        const bool in_support = d2 < chord2_max;
+        farthest2 = in_support ? std::max(farthest2, d2) : farthest2;
+        n += in_support;
+      }
+      for (auto* a : {&arc, &sine, &cosine, &w, &dw}) a->resize(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        // cos(theta) = 1 - d^2/2 and sin(theta) = d sqrt(1 - d^2/4) for the
+        // chord d: exact identities, accurate for close pairs.
+        const double d2 = chord2[k], d = std::sqrt(d2);
+        sine[k] = d * std::sqrt(1.0 - 0.25 * d2);
+        cosine[k] = 1.0 - 0.5 * d2;
+        arc[k] = radius * central_angle_from_chord_series(d);
+      }
+      if (!chord_in_series_range(std::sqrt(farthest2)))
+        for (std::size_t k = 0; k < n; ++k) arc[k] = radius * central_angle_from_chord(std::sqrt(chord2[k]));
+      kernel.values_and_derivatives(arc.data(), w.data(), dw.data(), n);
+      // s > 0 for distinct points; dw -> 0 linearly as r -> 0, so q stays
+      // finite (and zero for coincident points, whose s is replaced by 1).
+      for (std::size_t k = 0; k < n; ++k) dw[k] /= sine[k] > 0 ? sine[k] : 1.0;
+      double sum = p.m[i] * w0;
+      for (std::size_t k = 0; k < n; ++k) sum += p.m[inside[k]] * w[k];
+      depth[i] = sum;
+      g.index.insert(g.index.end(), inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(n));
+      g.cos_angle.insert(g.cos_angle.end(), cosine.begin(), cosine.end());
+      g.w.insert(g.w.end(), w.begin(), w.end());
+      g.dw_over_sin.insert(g.dw_over_sin.end(), dw.begin(), dw.end());
+      g.start[i + 1] = g.index.size();
     }
-    for (auto* a : {&arc, &sine, &cosine, &w, &dw}) a->resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      // cos(theta) = 1 - d^2/2 and sin(theta) = d sqrt(1 - d^2/4) for the
-      // chord d: exact identities, accurate for close pairs.
-      const double d2 = chord2[k], d = std::sqrt(d2);
-      sine[k] = d * std::sqrt(1.0 - 0.25 * d2);
-      cosine[k] = 1.0 - 0.5 * d2;
-      arc[k] = radius * central_angle_from_chord_series(d);
+  });
+}
+
+namespace {
+
+// One particle's fit by LocalPolynomialFit, from degree 'degree' down until
+// one is determined (zero weights if none is): the particles whose batched
+// fit failed.
+void fit_one_particle(const Particles& p, std::size_t i, double radius, double smoothing_length, int degree,
+                      PairGeometry& g, FitWorkspace& workspace) {
+  const double inv_a = 1.0 / radius, inv_s = radius / smoothing_length, inv_H = 1.0 / smoothing_length;
+  const TangentFrame frame(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) * inv_a);
+  const std::size_t begin = g.start[i], end = g.start[i + 1];
+  std::vector<double> xi(end - begin), eta(end - begin), along_e1(end - begin), along_e2(end - begin);
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::size_t j = g.index[k];
+    const Eigen::Vector3d d = Eigen::Vector3d(p.x[j], p.y[j], p.z[j]) * inv_a - frame.n;
+    xi[k - begin] = d.dot(frame.e1) * inv_s;
+    eta[k - begin] = d.dot(frame.e2) * inv_s;
+  }
+  for (int order = degree; order >= 1; --order) {
+    const bool solved = with_polynomial_fit<false>(order, workspace, [&](auto fit) {
+      if (!fit.fit(end - begin, xi.data(), eta.data(), &g.w[begin])) return false;
+      fit.sample_weights(fit.xi_term(), along_e1.data(), fit.eta_term(), along_e2.data());
+      return true;
+    });
+    if (!solved) {
+      ++g.fit_fallbacks;
+      continue;
     }
-    if (!chord_in_series_range(std::sqrt(farthest2)))
-      for (std::size_t k = 0; k < n; ++k) arc[k] = radius * central_angle_from_chord(std::sqrt(chord2[k]));
-    kernel.values_and_derivatives(arc.data(), w.data(), dw.data(), n);
-    // s > 0 for distinct points; dw -> 0 linearly as r -> 0, so q stays
-    // finite (and zero for coincident points, whose s is replaced by 1).
-    for (std::size_t k = 0; k < n; ++k) dw[k] /= sine[k] > 0 ? sine[k] : 1.0;
-    double sum = p.m[i] * w0;
-    for (std::size_t k = 0; k < n; ++k) sum += p.m[inside[k]] * w[k];
-    depth[i] = sum;
-    g.index.insert(g.index.end(), inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(n));
-    g.cos_angle.insert(g.cos_angle.end(), cosine.begin(), cosine.end());
-    g.w.insert(g.w.end(), w.begin(), w.end());
-    g.dw_over_sin.insert(g.dw_over_sin.end(), dw.begin(), dw.end());
-    g.start[i + 1] = g.index.size();
+    for (std::size_t k = begin; k < end; ++k) {
+      const double c1 = along_e1[k - begin] * inv_H, c2 = along_e2[k - begin] * inv_H;
+      g.gx[k] = c1 * frame.e1.x() + c2 * frame.e2.x();
+      g.gy[k] = c1 * frame.e1.y() + c2 * frame.e2.y();
+      g.gz[k] = c1 * frame.e1.z() + c2 * frame.e2.z();
+    }
+    return;
+  }
+  std::fill(&g.gx[begin], &g.gx[begin] + (end - begin), 0.0);
+  std::fill(&g.gy[begin], &g.gy[begin] + (end - begin), 0.0);
+  std::fill(&g.gz[begin], &g.gz[begin] + (end - begin), 0.0);
+}
+
+// The fits of 'Degree' for the owned particles, eight at a time
+// (gradient_fit_batch.hpp); the particles whose fit is not determined are
+// returned for fit_one_particle.
+template <int Degree>
+void batched_gradient_weights(const Particles& p, double radius, double smoothing_length,
+                                                 PairGeometry& g, std::vector<std::size_t>& undetermined) {
+  const double inv_a = 1.0 / radius, inv_s = radius / smoothing_length, inv_H = 1.0 / smoothing_length;
+  // Per batch: the neighbours' positions and weights gathered lane by lane
+  // into memory (a lane's pairs are contiguous), then everything else on
+  // whole Lanes, then the weights scattered back lane by lane. Filling a
+  // vector one lane at a time in registers stalls on every lane (narrow
+  // stores forwarded to a wide load); in memory the loads come later.
+  LaneArray xj, yj, zj, xi, eta, w, gx, gy, gz;
+  for (std::size_t first = 0; first < p.owned; first += lane_count) {
+    // Lane l is particle first + l; lanes past the last particle have no
+    // samples (their fit fails and is ignored).
+    std::size_t begin[lane_count], count[lane_count];
+    alignas(64) double frame[9][lane_count] = {};
+    std::size_t samples = 0;
+    for (int l = 0; l < lane_count; ++l) {
+      const std::size_t i = first + static_cast<std::size_t>(l);
+      begin[l] = i < p.owned ? g.start[i] : 0;
+      count[l] = i < p.owned ? g.start[i + 1] - g.start[i] : 0;
+      samples = std::max(samples, count[l]);
+      if (i >= p.owned) continue;
+      const TangentFrame f(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) * inv_a);
+      const double values[9] = {f.n.x(), f.n.y(), f.n.z(), f.e1.x(), f.e1.y(), f.e1.z(), f.e2.x(), f.e2.y(), f.e2.z()};
+      for (int c = 0; c < 9; ++c) frame[c][l] = values[c];
+    }
+    Lanes basis[9];
+    for (int c = 0; c < 9; ++c) std::memcpy(&basis[c], frame[c], sizeof(Lanes));
+    const Lanes &nx = basis[0], &ny = basis[1], &nz = basis[2], &e1x = basis[3], &e1y = basis[4], &e1z = basis[5],
+                &e2x = basis[6], &e2y = basis[7], &e2z = basis[8];
+    for (LaneArray* array : {&xj, &yj, &zj, &xi, &eta, &w, &gx, &gy, &gz}) array->resize(samples);
+    for (int l = 0; l < lane_count; ++l) {
+      // A lane's samples beyond its count: the particle itself (tangent
+      // coordinates zero) with weight zero.
+      for (std::size_t k = 0; k < count[l]; ++k) {
+        const std::size_t j = g.index[begin[l] + k];
+        xj[k][l] = p.x[j] * inv_a, yj[k][l] = p.y[j] * inv_a, zj[k][l] = p.z[j] * inv_a;
+        w[k][l] = g.w[begin[l] + k];
+      }
+      for (std::size_t k = count[l]; k < samples; ++k) {
+        xj[k][l] = frame[0][l], yj[k][l] = frame[1][l], zj[k][l] = frame[2][l];
+        w[k][l] = 0.0;
+      }
+    }
+    for (std::size_t k = 0; k < samples; ++k) {
+      const Lanes dx = xj[k] - nx, dy = yj[k] - ny, dz = zj[k] - nz;
+      xi[k] = (dx * e1x + dy * e1y + dz * e1z) * inv_s;
+      eta[k] = (dx * e2x + dy * e2y + dz * e2z) * inv_s;
+    }
+    GradientFitBatch<Degree> fit;
+    bool ok[lane_count];
+    fit.fit(static_cast<int>(samples), xi.data(), eta.data(), w.data(), ok);
+    // Fewer samples than terms: singular however the pivots round.
+    for (int l = 0; l < lane_count; ++l) ok[l] = ok[l] && count[l] >= static_cast<std::size_t>(fit.terms);
+    for (std::size_t k = 0; k < samples; ++k) {
+      Lanes along_xi, along_eta;
+      fit.sample_weights(xi[k], eta[k], w[k], along_xi, along_eta);
+      along_xi *= inv_H;
+      along_eta *= inv_H;
+      gx[k] = along_xi * e1x + along_eta * e2x;
+      gy[k] = along_xi * e1y + along_eta * e2y;
+      gz[k] = along_xi * e1z + along_eta * e2z;
+    }
+    for (int l = 0; l < lane_count; ++l) {
+      if (!ok[l]) continue;
+      for (std::size_t k = 0; k < count[l]; ++k) {
+        g.gx[begin[l] + k] = gx[k][l];
+        g.gy[begin[l] + k] = gy[k][l];
+        g.gz[begin[l] + k] = gz[k][l];
+      }
+    }
+    for (int l = 0; l < lane_count; ++l)
+      if (first + static_cast<std::size_t>(l) < p.owned && !ok[l]) undetermined.push_back(first + l);
+  }
+}
+
+} // namespace
+
+void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
+                                    PairGeometry& g, InstructionSet set) {
+  const std::size_t pairs = g.pairs();
+  // Every entry is written below (a fit's weights or, where no degree is
+  // determined, zeros).
+  g.gx.resize(pairs);
+  g.gy.resize(pairs);
+  g.gz.resize(pairs);
+  g.fit_fallbacks = 0;
+  std::vector<std::size_t> undetermined;
+  if (degree < 1 || degree > 3) throw std::invalid_argument("least-squares gradient: the degree must be 1, 2 or 3");
+  with_instruction_set(set, [&] {
+    if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined);
+    if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined);
+    if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined);
+  });
+  // Fall back from the requested degree to the highest one the
+  // neighbourhood supports.
+  FitWorkspace workspace;
+  for (std::size_t i : undetermined) {
+    ++g.fit_fallbacks;
+    fit_one_particle(p, i, radius, smoothing_length, degree - 1, g, workspace);
   }
 }
 
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
                                     PairGeometry& g) {
-  const std::size_t pairs = g.pairs();
-  g.gx.assign(pairs, 0.0);
-  g.gy.assign(pairs, 0.0);
-  g.gz.assign(pairs, 0.0);
-  g.fit_fallbacks = 0;
-  const double inv_a = 1.0 / radius;
-  const double inv_s = radius / smoothing_length; // tangent coordinates in units of H
-  std::vector<double> xi, eta, along_e1, along_e2;
-  FitWorkspace workspace;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const TangentFrame frame(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) * inv_a);
-    const std::size_t begin = g.start[i], end = g.start[i + 1];
-    for (auto* a : {&xi, &eta, &along_e1, &along_e2}) a->resize(end - begin);
-    for (std::size_t k = begin; k < end; ++k) {
-      const std::size_t j = g.index[k];
-      const Eigen::Vector3d d = Eigen::Vector3d(p.x[j], p.y[j], p.z[j]) * inv_a - frame.n;
-      xi[k - begin] = d.dot(frame.e1) * inv_s;
-      eta[k - begin] = d.dot(frame.e2) * inv_s;
-    }
-    // The requested degree, or the highest one the neighbourhood supports.
-    for (int order = degree; order >= 1; --order) {
-      const bool solved = with_polynomial_fit<false>(order, workspace, [&](auto fit) {
-        if (!fit.fit(end - begin, xi.data(), eta.data(), &g.w[begin])) return false;
-        fit.sample_weights(fit.xi_term(), along_e1.data(), fit.eta_term(), along_e2.data());
-        return true;
-      });
-      if (!solved) {
-        ++g.fit_fallbacks;
-        continue;
-      }
-      const double inv_H = 1.0 / smoothing_length;
-      for (std::size_t k = begin; k < end; ++k) {
-        const double c1 = along_e1[k - begin] * inv_H, c2 = along_e2[k - begin] * inv_H;
-        g.gx[k] = c1 * frame.e1.x() + c2 * frame.e2.x();
-        g.gy[k] = c1 * frame.e1.y() + c2 * frame.e2.y();
-        g.gz[k] = c1 * frame.e1.z() + c2 * frame.e2.z();
-      }
-      break;
-    }
-  }
+  least_squares_gradient_weights(p, radius, smoothing_length, degree, g, instruction_set_in_use());
 }
 
 void surface_divergence(const Particles& p, const PairGeometry& g, std::vector<double>& divergence) {

@@ -8,6 +8,7 @@
 // The depth pass caches c_ij and q_ij per pair; later passes reuse them.
 #pragma once
 
+#include "solver/instruction_set.hpp"
 #include "solver/kernel.hpp"
 #include "solver/neighbour_list.hpp"
 #include "solver/particles.hpp"
@@ -37,8 +38,12 @@ struct PairGeometry {
 
 // Summation depth h_i = sum_j m_j W(r_ij) over owned i (self included);
 // fills the pair geometry for the other passes.
+// Compiled for each instruction set; 'set' names the one to run (the
+// results are the same on every set, to the bit).
 void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
                      double radius, PairGeometry& geometry, std::vector<double>& depth);
+void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
+                     double radius, PairGeometry& geometry, std::vector<double>& depth, InstructionSet set);
 
 // The weights g_ij of the least-squares gradient of degree 'degree' (1-3)
 // for the pairs of 'geometry': a weighted fit of f_j - f_i by a polynomial
@@ -46,8 +51,13 @@ void summation_depth(const Particles& p, const NeighbourList& list, const Spheri
 // W(r_ij). Consistent to O(H^degree) for any regular arrangement, unlike
 // the SPH sums, whose error at a fixed neighbour count does not shrink once
 // the particles are disordered (docs/solver.md). Fills geometry.gx/gy/gz.
+// The fits run eight particles at a time on the instruction set in use
+// (instruction_set.hpp); the overload with 'set' names it (the results are
+// the same on every set, to the bit).
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
                                     PairGeometry& geometry);
+void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
+                                    PairGeometry& geometry, InstructionSet set);
 
 // Surface divergence of the velocity at the owned particles by the
 // least-squares weights: div_s u_i = sum_j g_ij . (u_j - u_i), the trace of

@@ -9,6 +9,7 @@
 #include "reference/format/field_file.hpp"
 #include "reference/format/provenance.hpp"
 #include "reference/format/run_attributes.hpp"
+#include "solver/instruction_set.hpp"
 #include "solver/memory_estimate.hpp"
 #include "solver/restart_file.hpp"
 #include "solver/run_driver.hpp"
@@ -398,6 +399,9 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   a.numbers["time_step"] = out.summary.mean_time_step;
   a.numbers["mass_fit_depth_error"] = out.init.mass_fit.max_relative_error;
   if (!run.resume) a.numbers["setup_seconds"] = out.setup_seconds;
+  // The pair passes' instruction set: the same results on each, not the
+  // same speed (solver/instruction_set.hpp).
+  a.text["instruction_set"] = name(instruction_set_in_use());
   format::add_run_end(a, out.end_day, out.summary.steps);
   a.numbers["days"] = out.end_day; // the same as run_days, for readers of files before run_days
   return a;
@@ -445,6 +449,7 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
   format::Provenance provenance(argc, argv, ranks);
   ResolvedRun run = resolve(r);
   check(run, r, rank);
+  instruction_set_in_use(); // a bad SPHSW_INSTRUCTION_SET fails here, before any work
 
   SimulationSettings s = run.settings.simulation;
   s.communicator = MPI_COMM_WORLD;
@@ -488,10 +493,11 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
   recorder.write(r.out, a, out.summary.steps);
   if (rank == 0 && run.checkpoint_every > 0) std::remove(run.checkpoint.c_str()); // the run is whole now
   if (talk)
-    std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step per rank)\n", r.out.c_str(),
-                 out.summary.steps, out.summary.wall_seconds,
+    std::fprintf(stderr, "sphsw: wrote %s (%ld steps, %.1f s, %.3g us per particle-step per rank, %s)\n",
+                 r.out.c_str(), out.summary.steps, out.summary.wall_seconds,
                  1e6 * out.summary.wall_seconds * ranks /
-                     (static_cast<double>(out.summary.steps) * static_cast<double>(sim.global_particles())));
+                     (static_cast<double>(out.summary.steps) * static_cast<double>(sim.global_particles())),
+                 name(instruction_set_in_use()));
   return 0;
 }
 

@@ -34,6 +34,8 @@ expect_error "output after end"  run --case W2 --particles 642 --days 1 --output
 expect_error "bad output days"   run --case W2 --particles 642 --days 1 --output-days 0.5,x --out "$work/out.nc"
 expect_error "missing --case"    run --particles 642 --days 1 --out "$work/out.nc"
 expect_error "no subcommand"
+# An instruction set that does not exist (or that this machine cannot run).
+SPHSW_INSTRUCTION_SET=sse9 expect_error "bad SPHSW_INSTRUCTION_SET" run --case W2 --particles 642 --days 0.05 --out "$work/out.nc"
 
 # Case ids are case-insensitive, and a good run writes the file (and no
 # temporary) and exits 0.

@@ -1,0 +1,179 @@
+// The pair passes compiled for each instruction set (instruction_set.hpp)
+// and the batched least-squares fit (gradient_fit_batch.hpp): the same
+// results to the bit on every set this machine runs, and the weights of the
+// one-particle fit (LocalPolynomialFit) to round-off, fallbacks included.
+#include "solver/geometry.hpp"
+#include "solver/instruction_set.hpp"
+#include "solver/kernel.hpp"
+#include "solver/local_polynomial_fit.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/pair_interactions.hpp"
+#include "solver/particle_set.hpp"
+
+#include <gtest/gtest.h>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <random>
+
+using namespace sphsw;
+
+namespace {
+constexpr double a = 6.37122e6;
+
+struct Arrangement {
+  Particles p;
+  NeighbourList list;
+  double H = 0;
+  std::unique_ptr<SphericalKernel> kernel;
+};
+
+// The quasi-uniform set of n points, each moved by 30 % of the spacing in a
+// random tangent direction; kernel support 'support_in_H' smoothing lengths.
+Arrangement disordered_set(std::size_t n, double support_in_H) {
+  Arrangement s;
+  const auto pts = quasi_uniform_points(n, PointSetKind::automatic);
+  const double spacing = a * std::sqrt(4 * std::numbers::pi / static_cast<double>(n));
+  s.H = 1.5 * spacing;
+  s.kernel = std::make_unique<SphericalKernel>(KernelShape::wendland_c2, support_in_H * s.H, a);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  s.p.resize(pts.size());
+  s.p.owned = pts.size();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec3 d = tangent_part(Vec3(normal(rng), normal(rng), normal(rng)), pts[i]).normalized();
+    const Vec3 q = (pts[i] + 0.3 * spacing / a * d).normalized();
+    s.p.id[i] = static_cast<std::int64_t>(i);
+    s.p.set_position(i, a * q);
+    s.p.m[i] = 1.0 + 0.1 * q.z();
+    s.p.h[i] = 1.0;
+  }
+  s.list.build(s.p, s.kernel->support(), 0.3, a);
+  return s;
+}
+
+template <class T> bool same_bits(const std::vector<T>& x, const std::vector<T>& y) {
+  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0;
+}
+
+// The weights of particle i by LocalPolynomialFit: the highest degree from
+// 'degree' down whose fit is determined (zeros if none is).
+void one_particle_weights(const Particles& p, const PairGeometry& g, std::size_t i, double H, int degree,
+                          std::vector<Vec3>& weights, int& fallbacks) {
+  const TangentFrame frame(p.position(i) / a);
+  const std::size_t begin = g.start[i], n = g.start[i + 1] - begin;
+  std::vector<double> xi(n), eta(n), c1(n), c2(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 d = p.position(g.index[begin + k]) / a - frame.n;
+    xi[k] = d.dot(frame.e1) * a / H;
+    eta[k] = d.dot(frame.e2) * a / H;
+  }
+  weights.assign(n, Vec3::Zero());
+  FitWorkspace workspace;
+  for (int order = degree; order >= 1; --order) {
+    const bool solved = with_polynomial_fit<false>(order, workspace, [&](auto fit) {
+      if (!fit.fit(n, xi.data(), eta.data(), &g.w[begin])) return false;
+      fit.sample_weights(fit.xi_term(), c1.data(), fit.eta_term(), c2.data());
+      return true;
+    });
+    if (!solved) {
+      ++fallbacks;
+      continue;
+    }
+    for (std::size_t k = 0; k < n; ++k) weights[k] = (c1[k] * frame.e1 + c2[k] * frame.e2) / H;
+    return;
+  }
+}
+
+// Largest difference between the batched weights and the one-particle ones,
+// relative to the particle's largest weight, over the particles with
+// between 'fewest' and 'most' pairs; counts the one-particle fallbacks of
+// those particles.
+double batched_against_one_particle(const Arrangement& s, const PairGeometry& g, std::size_t fewest,
+                                    std::size_t most, int& fallbacks) {
+  double worst = 0;
+  std::vector<Vec3> reference;
+  for (std::size_t i = 0; i < s.p.owned; ++i) {
+    const std::size_t n = g.start[i + 1] - g.start[i];
+    if (n < fewest || n > most) continue;
+    one_particle_weights(s.p, g, i, s.H, 3, reference, fallbacks);
+    double difference = 0, largest = 0;
+    for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
+      const Vec3 batched(g.gx[k], g.gy[k], g.gz[k]);
+      difference = std::max(difference, (batched - reference[k - g.start[i]]).norm());
+      largest = std::max(largest, reference[k - g.start[i]].norm());
+    }
+    if (largest > 0) worst = std::max(worst, difference / largest);
+  }
+  return worst;
+}
+} // namespace
+
+TEST(InstructionSets, PairPassesGiveTheSameBitsOnEverySet) {
+  const auto sets = available_instruction_sets();
+  if (sets.size() < 2) GTEST_SKIP() << "this machine runs only the baseline instruction set: nothing to compare";
+  const Arrangement s = disordered_set(2562, 2.0);
+  PairGeometry base;
+  std::vector<double> base_depth;
+  summation_depth(s.p, s.list, *s.kernel, a, base, base_depth, InstructionSet::baseline);
+  least_squares_gradient_weights(s.p, a, s.H, 3, base, InstructionSet::baseline);
+  for (InstructionSet set : sets) {
+    PairGeometry g;
+    std::vector<double> depth;
+    summation_depth(s.p, s.list, *s.kernel, a, g, depth, set);
+    least_squares_gradient_weights(s.p, a, s.H, 3, g, set);
+    EXPECT_TRUE(same_bits(depth, base_depth)) << name(set);
+    EXPECT_TRUE(same_bits(g.index, base.index)) << name(set);
+    EXPECT_TRUE(same_bits(g.w, base.w)) << name(set);
+    EXPECT_TRUE(same_bits(g.cos_angle, base.cos_angle)) << name(set);
+    EXPECT_TRUE(same_bits(g.dw_over_sin, base.dw_over_sin)) << name(set);
+    EXPECT_TRUE(same_bits(g.gx, base.gx) && same_bits(g.gy, base.gy) && same_bits(g.gz, base.gz)) << name(set);
+  }
+}
+
+TEST(InstructionSets, BatchedFitIsTheOneParticleFit) {
+  // The default support (2 H, ~27 pairs): every cubic fit is determined.
+  // The two fits sum the same terms in another order; their difference is
+  // round-off amplified by the normal matrix's condition (measured 7e-15 of
+  // the particle's largest weight).
+  const Arrangement s = disordered_set(2562, 2.0);
+  PairGeometry g;
+  std::vector<double> depth;
+  summation_depth(s.p, s.list, *s.kernel, a, g, depth);
+  least_squares_gradient_weights(s.p, a, s.H, 3, g);
+  int fallbacks = 0;
+  const double difference = batched_against_one_particle(s, g, 0, 1000, fallbacks);
+  std::printf("relative difference %.2e, %d fallbacks\n", difference, fallbacks);
+  EXPECT_LT(difference, 1e-12);
+  EXPECT_EQ(fallbacks, 0);
+  EXPECT_EQ(g.fit_fallbacks, 0u);
+}
+
+TEST(InstructionSets, BatchedFitFallsBackAsTheOneParticleFit) {
+  // A support of 1.2 H leaves many particles fewer than the cubic's 9
+  // samples: their batched fit fails and the one-particle fit of a lower
+  // degree takes over.
+  const Arrangement s = disordered_set(2562, 1.2);
+  PairGeometry g;
+  std::vector<double> depth;
+  summation_depth(s.p, s.list, *s.kernel, a, g, depth);
+  least_squares_gradient_weights(s.p, a, s.H, 3, g);
+  // Fewer than 9 pairs: no cubic fit, so the same one-particle fits of a
+  // lower degree in both.
+  int few = 0;
+  const double below = batched_against_one_particle(s, g, 0, 8, few);
+  // 12 pairs or more: the cubic fit is determined with samples to spare and
+  // the two agree to round-off times the condition (measured 1.2e-11).
+  // Between 9 and 11 the fit is nearly an interpolation, its condition
+  // near the 1e-12 limit: there the order of the sums decides whether a
+  // fit is accepted (one particle of 2562 here) and how its weights round
+  // (6e-7), so those particles are not compared.
+  int many = 0;
+  const double above = batched_against_one_particle(s, g, 12, 1000, many);
+  std::printf("relative difference %.2e below 9 pairs (%d fallbacks), %.2e from 12 (%d); %zu in all\n", below,
+              few, above, many, g.fit_fallbacks);
+  EXPECT_GT(few, 100); // the test needs fallbacks to test them
+  EXPECT_LT(below, 1e-12);
+  EXPECT_LT(above, 1e-9);
+  EXPECT_GE(g.fit_fallbacks, static_cast<std::size_t>(few + many));
+}
