@@ -34,18 +34,25 @@ private:
 };
 
 template <class F> void NeighbourGrid::for_each_within(const Vec3& q, double rho, F&& f) const {
-  const double cos_rho = std::cos(rho);
   // The angle test on the squared chord, |q - p|^2 <= (2 sin(rho/2))^2: the
   // chord comes from coordinate differences, exact to an ulp however close
   // the points, and needs no transcendental function per candidate.
   const double chord_rho = 2.0 * std::sin(0.5 * rho), chord2_rho = chord_rho * chord_rho;
+  // A cell's candidates are tested in chunks without a branch (a third or
+  // so pass: a branch per candidate would be mispredicted about as often),
+  // the passing ones compacted, then visited in the cell's order.
+  constexpr std::size_t chunk = 64;
+  std::uint32_t passed[chunk];
   cells_.for_each_cell_in_cap(q, rho, [&](std::size_t cell) {
-    for (std::size_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-      const double dot = q.x() * px_[k] + q.y() * py_[k] + q.z() * pz_[k];
-      // Coarse test on the dot product with slack first.
-      if (dot < cos_rho - 1e-12) continue;
-      const double dx = q.x() - px_[k], dy = q.y() - py_[k], dz = q.z() - pz_[k];
-      if (dx * dx + dy * dy + dz * dz <= chord2_rho) f(static_cast<std::size_t>(members_[k]));
+    for (std::size_t k0 = cell_start_[cell]; k0 < cell_start_[cell + 1]; k0 += chunk) {
+      const std::size_t k1 = std::min(k0 + chunk, cell_start_[cell + 1]);
+      std::size_t n = 0;
+      for (std::size_t k = k0; k < k1; ++k) {
+        const double dx = q.x() - px_[k], dy = q.y() - py_[k], dz = q.z() - pz_[k];
+        passed[n] = members_[k];
+        n += dx * dx + dy * dy + dz * dz <= chord2_rho;
+      }
+      for (std::size_t t = 0; t < n; ++t) f(static_cast<std::size_t>(passed[t]));
     }
   });
 }

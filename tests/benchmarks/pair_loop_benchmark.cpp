@@ -4,6 +4,8 @@
 //   build/tests/pair_loop_benchmark [N ...]     (default 10242 40962)
 //
 // Passes, on the state after 5 steps:
+//   search    NeighbourList::build from scratch (a list rebuild: the cell
+//             grid's candidates tested on the chord, sorted by id);
 //   depth     summation_depth: every listed pair (Verlet skin included) is
 //             tested on its chord, the pairs inside the support get the
 //             kernel and are compacted into the pair geometry;
@@ -13,6 +15,7 @@
 //   force     pair_forces, least-squares gradient (the default);
 // and step = Simulation::step, remaps (one per remap_every steps) included.
 #include "cases/registry.hpp"
+#include "solver/instruction_set.hpp"
 #include "solver/simulation.hpp"
 
 #include <mpi.h>
@@ -80,10 +83,10 @@ int main(int argc, char** argv) {
   }
   if (sizes.empty()) sizes = {10242, 40962};
   const auto c = make_case("W6", {});
-  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %10s %10s %9s\n", "N", "nbrs", "list pairs", "depth", "lsq",
-              "div", "force", "step", "step", "us/part.", "bytes/");
-  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %10s %10s %9s\n", "", "", "", "Mpair/s", "Mpair/s", "Mpair/s",
-              "Mpair/s", "Mpair/s", "s", "step", "particle");
+  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "N", "nbrs", "list pairs", "search", "depth",
+              "lsq", "div", "force", "step", "step", "us/part.", "bytes/");
+  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "", "", "", "Mpair/s", "Mpair/s", "Mpair/s",
+              "Mpair/s", "Mpair/s", "Mpair/s", "s", "step", "particle");
   for (std::size_t n : sizes) {
     const double rss0 = resident_bytes();
     SimulationSettings s;
@@ -105,6 +108,9 @@ int main(int argc, char** argv) {
     PairForces forces;
     // Fewer repetitions at large N: each pass is then long enough to time.
     const int reps = std::max(2, static_cast<int>(400000 / n));
+    NeighbourList fresh;
+    const double search_s = seconds_per_call(
+        reps, [&] { fresh.build(p, sim.kernel().support(), s.scheme.skin, earth::radius, false); });
     const double depth_s =
         seconds_per_call(reps, [&] { summation_depth(p, list, sim.kernel(), earth::radius, g, depth); });
     const double lsq_s = seconds_per_call(
@@ -115,8 +121,8 @@ int main(int argc, char** argv) {
     const int steps = s.scheme.remap_every > 0 ? s.scheme.remap_every : 10;
     const double step_s = seconds_per_call(steps, [&] { sim.step(sim.stable_time_step()); });
     const double listed = static_cast<double>(list.pairs()), pairs = static_cast<double>(g.pairs());
-    std::printf("%8zu %6.1f %11.0f %9.1f %9.1f %9.1f %9.1f %9.1f %10.4f %10.3f %9.0f\n", n,
-                pairs / static_cast<double>(n), listed, listed / depth_s / 1e6, pairs / lsq_s / 1e6,
+    std::printf("%8zu %6.1f %11.0f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %10.4f %10.3f %9.0f\n", n,
+                pairs / static_cast<double>(n), listed, listed / search_s / 1e6, listed / depth_s / 1e6, pairs / lsq_s / 1e6,
                 pairs / div_s / 1e6, pairs / force_s / 1e6, pairs / step_s / 1e6, step_s,
                 step_s / static_cast<double>(n) * 1e6, bytes);
     std::fflush(stdout);
@@ -124,11 +130,12 @@ int main(int argc, char** argv) {
   std::ifstream load("/proc/loadavg");
   std::string l1;
   load >> l1;
-  std::printf("(thread CPU time, the fastest of three timings, one rank; 1-minute load average %s on %u cores. nbrs: pairs inside the\n"
-              " support per particle. depth: listed pairs (skin included) per second; lsq, div, force, step:\n"
+  std::printf("(thread CPU time, the fastest of three timings, one rank, instruction set %s; 1-minute load average %s on %u\n"
+              " cores. nbrs: pairs inside the support per particle. search, depth: listed pairs (skin included)\n"
+              " per second; lsq, div, force, step:\n"
               " pairs inside the support per second. bytes/particle: resident-set growth over the run's\n"
               " set-up and 5 steps, divided by N. W6, default scheme, after 5 steps.)\n",
-              l1.c_str(), std::max(1u, static_cast<unsigned>(sysconf(_SC_NPROCESSORS_ONLN))));
+              name(instruction_set_in_use()), l1.c_str(), std::max(1u, static_cast<unsigned>(sysconf(_SC_NPROCESSORS_ONLN))));
   MPI_Finalize();
   return 0;
 }
