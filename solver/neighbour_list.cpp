@@ -46,21 +46,36 @@ void NeighbourList::search(const Particles& p, double support, double skin, doub
   }
   const double rho = support * (1 + skin) / radius;
   const NeighbourGrid grid(ux.data(), uy.data(), uz.data(), n, rho);
-  start.assign(p.owned + 1, 0);
-  index.clear();
-  index.reserve(p.owned * 40);
-  // Sorted by global id through keys id * 2^32 + j: ids are unique, so the
-  // order is the id order, and sorting plain integers needs no indirection
-  // (ids and indices stay below 2^32: at most 1e9 particles).
-  std::vector<std::uint64_t> found;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    found.clear();
-    grid.for_each_within(Vec3(ux[i], uy[i], uz[i]), rho, [&](std::size_t j) {
-      if (j != i) found.push_back(static_cast<std::uint64_t>(p.id[j]) << 32 | static_cast<std::uint64_t>(j));
+  // Each list sorted by global id, without a sort per particle (sorting
+  // ~47 neighbours each was half of the search): the relation is symmetric
+  // (the same chord test either way, to the bit), so every particle j,
+  // taken in id order, is appended to the list of every owned i it finds.
+  // The lists then fill in id order: one sort of the particles by id, and
+  // a stable counting sort of the pairs by i.
+  std::vector<std::uint64_t> by_id(n);
+  for (std::size_t j = 0; j < n; ++j)
+    by_id[j] = static_cast<std::uint64_t>(p.id[j]) << 32 | static_cast<std::uint64_t>(j); // ids, indices < 2^32
+  std::sort(by_id.begin(), by_id.end());
+  // found[found_start[t] .. found_start[t + 1]) are the owned i that the
+  // t-th particle in id order finds (4 bytes a pair: the one temporary).
+  std::vector<std::uint32_t> found;
+  std::vector<std::size_t> found_start(n + 1, 0);
+  found.reserve(p.owned * 48);
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::size_t j = static_cast<std::size_t>(by_id[t] & 0xffffffffu);
+    grid.for_each_within(Vec3(ux[j], uy[j], uz[j]), rho, [&](std::size_t i) {
+      if (i < p.owned && i != j) found.push_back(static_cast<std::uint32_t>(i));
     });
-    std::sort(found.begin(), found.end());
-    for (const std::uint64_t key : found) index.push_back(static_cast<std::uint32_t>(key & 0xffffffffu));
-    start[i + 1] = index.size();
+    found_start[t + 1] = found.size();
+  }
+  start.assign(p.owned + 1, 0);
+  for (const std::uint32_t i : found) ++start[i + 1];
+  for (std::size_t i = 0; i < p.owned; ++i) start[i + 1] += start[i];
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  index.resize(found.size());
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::uint32_t j = static_cast<std::uint32_t>(by_id[t] & 0xffffffffu);
+    for (std::size_t k = found_start[t]; k < found_start[t + 1]; ++k) index[fill[found[k]]++] = j;
   }
 }
 
