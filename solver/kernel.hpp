@@ -56,6 +56,24 @@ public:
     dw = derivative(r);
   }
 
+  // W for n distances at once: the values of values_and_derivatives(), to
+  // the bit, without the derivatives.
+  void values(const double* r, double* w, std::size_t n) const {
+    if (shape_ == KernelShape::wendland_c2) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const double q = std::min(r[k] * inv_R_, 1.0);
+        const double s = 1.0 - q, s2 = s * s, s4 = s2 * s2;
+        w[k] = C_ * s4 * (1.0 + 4.0 * q);
+      }
+    } else {
+      for (std::size_t k = 0; k < n; ++k) {
+        const double q = std::min(r[k] * inv_R_, 1.0);
+        const double s = 1.0 - q, s2 = s * s, s4 = s2 * s2;
+        w[k] = C_ * s4 * s2 * (1.0 + q * (6.0 + q * (35.0 / 3.0)));
+      }
+    }
+  }
+
   // Both for n distances at once, without branches so that the loop
   // vectorises: q is clamped to 1, where the Wendland factor (1 - q)^4
   // makes both exactly zero, the values of value() and derivative() there.

@@ -12,39 +12,76 @@
 
 namespace sphsw {
 
-void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
-                     double radius, PairGeometry& g, std::vector<double>& depth) {
-  summation_depth(p, list, kernel, radius, g, depth, instruction_set_in_use());
-}
+namespace {
 
-void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
-                     double radius, PairGeometry& g, std::vector<double>& depth, InstructionSet set) {
+// The kernel terms of one particle's compacted pairs from their squared
+// chords d2 (unit sphere): W_ij, and with 'Full' c_ij and q_ij = W'/s_ij.
+// The one place they are computed, so that pair_geometry() and
+// complete_pair_geometry() give the same bits.
+template <bool Full> struct PairTerms {
+  std::vector<double> arc, sine, dw;
+  void compute(const double* d2, std::size_t n, double farthest2, double radius, const SphericalKernel& kernel,
+               double* w, double* cosine, double* dw_over_sin) {
+    arc.resize(n);
+    if (Full) {
+      sine.resize(n);
+      dw.resize(n);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      // cos(theta) = 1 - d^2/2 and sin(theta) = d sqrt(1 - d^2/4) for the
+      // chord d: exact identities, accurate for close pairs.
+      const double d = std::sqrt(d2[k]);
+      if (Full) {
+        sine[k] = d * std::sqrt(1.0 - 0.25 * d2[k]);
+        cosine[k] = 1.0 - 0.5 * d2[k];
+      }
+      arc[k] = radius * central_angle_from_chord_series(d);
+    }
+    // Pairs beyond the chord series' range (coarse sets, N below about
+    // 3000): all of the particle's redone with asin.
+    if (!chord_in_series_range(std::sqrt(farthest2)))
+      for (std::size_t k = 0; k < n; ++k) arc[k] = radius * central_angle_from_chord(std::sqrt(d2[k]));
+    if (!Full) {
+      kernel.values(arc.data(), w, n);
+      return;
+    }
+    kernel.values_and_derivatives(arc.data(), w, dw.data(), n);
+    // s > 0 for distinct points; dw -> 0 linearly as r -> 0, so q stays
+    // finite (and zero for coincident points, whose s is replaced by 1).
+    for (std::size_t k = 0; k < n; ++k) dw_over_sin[k] = dw[k] / (sine[k] > 0 ? sine[k] : 1.0);
+  }
+};
+
+// The depth pass: per particle, in three loops: the listed pairs are tested
+// and the pairs inside the support compacted (a branch per pair), then the
+// geometry and the kernel of the compacted pairs are computed without
+// branches, so that they vectorise. With 'Full' the pair geometry's c_ij
+// and q_ij and the summation depth too, else W_ij alone.
+template <bool Full>
+void pair_pass(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+               PairGeometry& g, std::vector<double>* depth, InstructionSet set) {
   g.start.assign(p.owned + 1, 0);
+  for (auto* a : {&g.cos_angle, &g.w, &g.dw_over_sin}) a->clear();
   g.index.clear();
-  g.cos_angle.clear();
-  g.w.clear();
-  g.dw_over_sin.clear();
   const std::size_t reserve = list.pairs();
   g.index.reserve(reserve);
-  g.cos_angle.reserve(reserve);
   g.w.reserve(reserve);
-  g.dw_over_sin.reserve(reserve);
-  depth.resize(p.size());
+  if (Full) {
+    g.cos_angle.reserve(reserve);
+    g.dw_over_sin.reserve(reserve);
+    depth->resize(p.size());
+  }
   const double inv_a = 1.0 / radius, w0 = kernel.value(0.0);
   // Chord of the support: pairs in the Verlet skin beyond it are skipped on
   // the squared chord, before any transcendental function.
   const double chord_max = 2.0 * std::sin(0.5 * kernel.support() / radius);
   const double chord2_max = chord_max * chord_max;
-  // Per particle, in three loops: the listed pairs are tested and the pairs
-  // inside the support compacted (a branch per pair), then the geometry and
-  // the kernel of the compacted pairs are computed without branches, so
-  // that they vectorise; pairs beyond the chord series' range (coarse sets,
-  // N below about 3000) are redone with asin.
   // Every loop is element by element or a sum in pair order, so the
   // results are the same on each instruction set.
   with_instruction_set(set, [&] {
     std::vector<std::uint32_t> inside;
-    std::vector<double> chord2, arc, sine, cosine, w, dw;
+    std::vector<double> chord2, w, cosine, dw_over_sin;
+    PairTerms<Full> terms;
     for (std::size_t i = 0; i < p.owned; ++i) {
       const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
       const std::size_t listed = list.start[i + 1] - list.start[i];
@@ -62,31 +99,69 @@ void summation_depth(const Particles& p, const NeighbourList& list, const Spheri
         farthest2 = in_support ? std::max(farthest2, d2) : farthest2;
         n += in_support;
       }
-      for (auto* a : {&arc, &sine, &cosine, &w, &dw}) a->resize(n);
-      for (std::size_t k = 0; k < n; ++k) {
-        // cos(theta) = 1 - d^2/2 and sin(theta) = d sqrt(1 - d^2/4) for the
-        // chord d: exact identities, accurate for close pairs.
-        const double d2 = chord2[k], d = std::sqrt(d2);
-        sine[k] = d * std::sqrt(1.0 - 0.25 * d2);
-        cosine[k] = 1.0 - 0.5 * d2;
-        arc[k] = radius * central_angle_from_chord_series(d);
+      w.resize(n);
+      if (Full) {
+        cosine.resize(n);
+        dw_over_sin.resize(n);
       }
-      if (!chord_in_series_range(std::sqrt(farthest2)))
-        for (std::size_t k = 0; k < n; ++k) arc[k] = radius * central_angle_from_chord(std::sqrt(chord2[k]));
-      kernel.values_and_derivatives(arc.data(), w.data(), dw.data(), n);
-      // s > 0 for distinct points; dw -> 0 linearly as r -> 0, so q stays
-      // finite (and zero for coincident points, whose s is replaced by 1).
-      for (std::size_t k = 0; k < n; ++k) dw[k] /= sine[k] > 0 ? sine[k] : 1.0;
-      double sum = p.m[i] * w0;
-      for (std::size_t k = 0; k < n; ++k) sum += p.m[inside[k]] * w[k];
-      depth[i] = sum;
+      terms.compute(chord2.data(), n, farthest2, radius, kernel, w.data(), cosine.data(), dw_over_sin.data());
+      if (Full) {
+        double sum = p.m[i] * w0;
+        for (std::size_t k = 0; k < n; ++k) sum += p.m[inside[k]] * w[k];
+        (*depth)[i] = sum;
+        g.cos_angle.insert(g.cos_angle.end(), cosine.begin(), cosine.end());
+        g.dw_over_sin.insert(g.dw_over_sin.end(), dw_over_sin.begin(), dw_over_sin.end());
+      }
       g.index.insert(g.index.end(), inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(n));
-      g.cos_angle.insert(g.cos_angle.end(), cosine.begin(), cosine.end());
       g.w.insert(g.w.end(), w.begin(), w.end());
-      g.dw_over_sin.insert(g.dw_over_sin.end(), dw.begin(), dw.end());
       g.start[i + 1] = g.index.size();
     }
   });
+}
+
+} // namespace
+
+void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
+                     double radius, PairGeometry& g, std::vector<double>& depth) {
+  summation_depth(p, list, kernel, radius, g, depth, instruction_set_in_use());
+}
+
+void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
+                     double radius, PairGeometry& g, std::vector<double>& depth, InstructionSet set) {
+  pair_pass<true>(p, list, kernel, radius, g, &depth, set);
+}
+
+void pair_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+                  PairGeometry& g, InstructionSet set) {
+  pair_pass<false>(p, list, kernel, radius, g, nullptr, set);
+}
+
+void pair_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+                  PairGeometry& g) {
+  pair_weights(p, list, kernel, radius, g, instruction_set_in_use());
+}
+
+void complete_pair_geometry(const Particles& p, const SphericalKernel& kernel, double radius, PairGeometry& g) {
+  if (g.complete()) return;
+  g.cos_angle.resize(g.pairs());
+  g.dw_over_sin.resize(g.pairs());
+  const double inv_a = 1.0 / radius;
+  std::vector<double> chord2, w;
+  PairTerms<true> terms;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
+    const std::size_t begin = g.start[i], n = g.start[i + 1] - begin;
+    chord2.resize(n);
+    w.resize(n);
+    double farthest2 = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t j = g.index[begin + k];
+      const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
+      chord2[k] = dx * dx + dy * dy + dz * dz;
+      farthest2 = std::max(farthest2, chord2[k]);
+    }
+    terms.compute(chord2.data(), n, farthest2, radius, kernel, w.data(), &g.cos_angle[begin], &g.dw_over_sin[begin]);
+  }
 }
 
 namespace {
@@ -254,6 +329,7 @@ void surface_divergence(const Particles& p, const PairGeometry& g, std::vector<d
 
 void particle_disorder(const Particles& p, const PairGeometry& g, double w0, double H, double radius,
                        std::vector<double>& deviation, std::vector<double>& moment, std::vector<double>& nearest) {
+  if (!g.complete()) throw std::logic_error("particle_disorder: the pair geometry has no c_ij, q_ij");
   deviation.assign(p.owned, 0.0);
   moment.assign(p.owned, 0.0);
   nearest.assign(p.owned, 0.0);
@@ -326,6 +402,7 @@ void pair_forces(const Particles& p, const PairGeometry& g,
     }
     return;
   }
+  if (!g.complete()) throw std::logic_error("pair_forces: the pair geometry has no c_ij, q_ij (complete_pair_geometry)");
   for (std::size_t i = 0; i < p.owned; ++i) {
     const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
     const double hi = p.h[i], ci = std::sqrt(s.gravity * hi);

@@ -34,6 +34,8 @@ struct PairGeometry {
   // Particles whose fit fell back to a lower degree (singular normal matrix).
   std::size_t fit_fallbacks = 0;
   std::size_t pairs() const { return index.size(); }
+  // Whether c_ij and q_ij are there (pair_weights() leaves them out).
+  bool complete() const { return cos_angle.size() == index.size() && dw_over_sin.size() == index.size(); }
 };
 
 // Summation depth h_i = sum_j m_j W(r_ij) over owned i (self included);
@@ -44,6 +46,18 @@ void summation_depth(const Particles& p, const NeighbourList& list, const Spheri
                      double radius, PairGeometry& geometry, std::vector<double>& depth);
 void summation_depth(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
                      double radius, PairGeometry& geometry, std::vector<double>& depth, InstructionSet set);
+
+// The pairs inside the support and their W_ij alone, without the depth sum
+// or c_ij and q_ij: what the least-squares scheme's steps read between
+// outputs (its fit weights by W_ij, its force by g_ij). The same pairs and
+// W_ij as summation_depth(), to the bit; complete_pair_geometry() adds the
+// rest, with summation_depth()'s values.
+void pair_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+                  PairGeometry& geometry);
+void pair_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+                  PairGeometry& geometry, InstructionSet set);
+void complete_pair_geometry(const Particles& p, const SphericalKernel& kernel, double radius,
+                            PairGeometry& geometry);
 
 // The weights g_ij of the least-squares gradient of degree 'degree' (1-3)
 // for the pairs of 'geometry': a weighted fit of f_j - f_i by a polynomial

@@ -278,9 +278,19 @@ void Simulation::order_by_cell(const std::vector<Vec3>& points) {
   p_.permute(order);
 }
 
-void Simulation::update_pairs() {
-  const bool continuity = settings_.scheme.depth == DepthEquation::continuity;
-  summation_depth(p_, list_, *kernel_, radius_, geometry_, continuity ? summed_depth_ : p_.h);
+void Simulation::update_pairs(bool want_vorticity) {
+  const SchemeOptions& scheme = settings_.scheme;
+  const bool continuity = scheme.depth == DepthEquation::continuity;
+  const bool least_squares = scheme.gradient == PressureGradient::least_squares;
+  const bool viscous = scheme.viscosity_alpha > 0 || scheme.viscosity_beta > 0;
+  const bool contact = scheme.contact_radius * spacing_ > 0 && scheme.contact_strength > 0;
+  if (continuity && least_squares && !want_vorticity && !viscous && !contact) {
+    // What pair_forces() then reads (its least-squares loop) and the fit
+    // needs: the pairs and W_ij, no depth sum, c_ij or q_ij.
+    pair_weights(p_, list_, *kernel_, radius_, geometry_);
+  } else {
+    summation_depth(p_, list_, *kernel_, radius_, geometry_, continuity ? summed_depth_ : p_.h);
+  }
   if (settings_.scheme.gradient == PressureGradient::least_squares) {
     // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error
     // from 1.0e-2 (corrected SPH) to 5.0e-5 (docs/solver.md).
@@ -311,7 +321,7 @@ void Simulation::carry_depth(double dt, double t, bool source_first) {
 }
 
 void Simulation::evaluate_initial_forces(bool want_vorticity) {
-  update_pairs();
+  update_pairs(want_vorticity);
   evaluate_forces(want_vorticity, time_);
   lagged_ready_ = true;
   const auto lagged = lagged_fields();
@@ -524,7 +534,7 @@ void Simulation::step(double dt, bool want_vorticity) {
     for (const auto& f : lagged_fields()) fields.push_back(f);
     exchange_->update_ghosts(fields);
   }
-  update_pairs();
+  update_pairs(want_vorticity);
   if (continuity) carry_depth(0.5 * dt, t_next, true);
   evaluate_forces(want_vorticity, t_next);
   kick(0.5 * dt);
@@ -548,7 +558,14 @@ void Simulation::step(double dt, bool want_vorticity) {
 
 void Simulation::measure_disorder_now(DiagnosticRecord& d) const {
   std::vector<double> deviation, moment, nearest;
-  particle_disorder(p_, geometry_, kernel_->value(0.0), H_, radius_, deviation, moment, nearest);
+  if (geometry_.complete()) {
+    particle_disorder(p_, geometry_, kernel_->value(0.0), H_, radius_, deviation, moment, nearest);
+  } else {
+    // A step that did not want the diagnostics left c_ij and q_ij out.
+    PairGeometry g = geometry_;
+    complete_pair_geometry(p_, *kernel_, radius_, g);
+    particle_disorder(p_, g, kernel_->value(0.0), H_, radius_, deviation, moment, nearest);
+  }
   measure_disorder(d, deviation, moment, nearest, global_particles_, spacing_, settings_.communicator);
 }
 

@@ -155,8 +155,10 @@ private:
   double search_angle() const;
   // The pair geometry of the current positions (and the summation depth,
   // or for the continuity depth only the kernel sums), and the least-squares
-  // gradient weights when the scheme uses them.
-  void update_pairs();
+  // gradient weights when the scheme uses them. The default scheme's steps
+  // that want no vorticity (between outputs) get the pairs and W_ij alone
+  // (pair_weights()): nothing else of the geometry is read then.
+  void update_pairs(bool want_vorticity);
   // Forces of the current pairs at time t (the time of the current
   // positions; a forced case's momentum source is taken there); refreshes
   // the ghosts' depths first.

@@ -9,6 +9,8 @@
 //   depth     summation_depth: every listed pair (Verlet skin included) is
 //             tested on its chord, the pairs inside the support get the
 //             kernel and are compacted into the pair geometry;
+//   weights   pair_weights: the same pairs and W_ij alone (what the
+//             default scheme's steps between outputs compute);
 //   lsq       least_squares_gradient_weights, cubic: per particle the
 //             normal matrix over its pairs, its factorisation, the weights;
 //   div       surface_divergence (two per step: the depth's half steps);
@@ -83,10 +85,10 @@ int main(int argc, char** argv) {
   }
   if (sizes.empty()) sizes = {10242, 40962};
   const auto c = make_case("W6", {});
-  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "N", "nbrs", "list pairs", "search", "depth",
-              "lsq", "div", "force", "step", "step", "us/part.", "bytes/");
-  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "", "", "", "Mpair/s", "Mpair/s", "Mpair/s",
-              "Mpair/s", "Mpair/s", "Mpair/s", "s", "step", "particle");
+  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "N", "nbrs", "list pairs", "search", "depth",
+              "weights", "lsq", "div", "force", "step", "step", "us/part.", "bytes/");
+  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "", "", "", "Mpair/s", "Mpair/s",
+              "Mpair/s", "Mpair/s", "Mpair/s", "Mpair/s", "Mpair/s", "s", "step", "particle");
   for (std::size_t n : sizes) {
     const double rss0 = resident_bytes();
     SimulationSettings s;
@@ -113,6 +115,9 @@ int main(int argc, char** argv) {
         reps, [&] { fresh.build(p, sim.kernel().support(), s.scheme.skin, earth::radius, false); });
     const double depth_s =
         seconds_per_call(reps, [&] { summation_depth(p, list, sim.kernel(), earth::radius, g, depth); });
+    PairGeometry short_form;
+    const double weights_s =
+        seconds_per_call(reps, [&] { pair_weights(p, list, sim.kernel(), earth::radius, short_form); });
     const double lsq_s = seconds_per_call(
         reps, [&] { least_squares_gradient_weights(p, earth::radius, sim.smoothing_length(), 3, g); });
     const double div_s = seconds_per_call(reps, [&] { surface_divergence(p, g, divergence); });
@@ -121,8 +126,9 @@ int main(int argc, char** argv) {
     const int steps = s.scheme.remap_every > 0 ? s.scheme.remap_every : 10;
     const double step_s = seconds_per_call(steps, [&] { sim.step(sim.stable_time_step()); });
     const double listed = static_cast<double>(list.pairs()), pairs = static_cast<double>(g.pairs());
-    std::printf("%8zu %6.1f %11.0f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %10.4f %10.3f %9.0f\n", n,
-                pairs / static_cast<double>(n), listed, listed / search_s / 1e6, listed / depth_s / 1e6, pairs / lsq_s / 1e6,
+    std::printf("%8zu %6.1f %11.0f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %10.4f %10.3f %9.0f\n", n,
+                pairs / static_cast<double>(n), listed, listed / search_s / 1e6, listed / depth_s / 1e6,
+                listed / weights_s / 1e6, pairs / lsq_s / 1e6,
                 pairs / div_s / 1e6, pairs / force_s / 1e6, pairs / step_s / 1e6, step_s,
                 step_s / static_cast<double>(n) * 1e6, bytes);
     std::fflush(stdout);
@@ -131,7 +137,7 @@ int main(int argc, char** argv) {
   std::string l1;
   load >> l1;
   std::printf("(thread CPU time, the fastest of three timings, one rank, instruction set %s; 1-minute load average %s on %u\n"
-              " cores. nbrs: pairs inside the support per particle. search, depth: listed pairs (skin included)\n"
+              " cores. nbrs: pairs inside the support per particle. search, depth, weights: listed pairs (skin included)\n"
               " per second; lsq, div, force, step:\n"
               " pairs inside the support per second. bytes/particle: resident-set growth over the run's\n"
               " set-up and 5 steps, divided by N. W6, default scheme, after 5 steps.)\n",

@@ -1,7 +1,8 @@
 // The pair passes compiled for each instruction set (instruction_set.hpp)
 // and the batched least-squares fit (gradient_fit_batch.hpp): the same
 // results to the bit on every set this machine runs, and the weights of the
-// one-particle fit (LocalPolynomialFit) to round-off, fallbacks included.
+// one-particle fit (LocalPolynomialFit) to round-off, fallbacks included;
+// and the depth pass's short form (pair_weights) the full one's pairs.
 #include "solver/geometry.hpp"
 #include "solver/instruction_set.hpp"
 #include "solver/kernel.hpp"
@@ -176,4 +177,27 @@ TEST(InstructionSets, BatchedFitFallsBackAsTheOneParticleFit) {
   EXPECT_LT(below, 1e-12);
   EXPECT_LT(above, 1e-9);
   EXPECT_GE(g.fit_fallbacks, static_cast<std::size_t>(few + many));
+}
+
+TEST(PairWeights, AreTheDepthPassPairsAndCompleteToItsGeometry) {
+  // pair_weights() leaves out c_ij, q_ij and the depth sum; the pairs and
+  // W_ij, and after complete_pair_geometry() c_ij and q_ij, must be
+  // summation_depth()'s to the bit (the default scheme's steps use the short
+  // form, its outputs and diagnostics the full one). N = 642 too: its
+  // farthest pairs are beyond the chord series' range (the asin branch).
+  for (std::size_t n : {642, 2562}) {
+    const Arrangement s = disordered_set(n, 2.0);
+    PairGeometry full, part;
+    std::vector<double> depth;
+    summation_depth(s.p, s.list, *s.kernel, a, full, depth);
+    pair_weights(s.p, s.list, *s.kernel, a, part);
+    EXPECT_TRUE(full.complete());
+    EXPECT_FALSE(part.complete());
+    EXPECT_TRUE(same_bits(part.start, full.start) && same_bits(part.index, full.index)) << n;
+    EXPECT_TRUE(same_bits(part.w, full.w)) << n;
+    complete_pair_geometry(s.p, *s.kernel, a, part);
+    EXPECT_TRUE(part.complete());
+    EXPECT_TRUE(same_bits(part.cos_angle, full.cos_angle)) << n;
+    EXPECT_TRUE(same_bits(part.dw_over_sin, full.dw_over_sin)) << n;
+  }
 }
