@@ -7,6 +7,8 @@ namespace sphsw {
 SphericalCellGrid::SphericalCellGrid(double cell_angle) {
   constexpr double pi = std::numbers::pi;
   if (!(cell_angle > 0)) throw std::invalid_argument("cell grid: the cell angle must be positive");
+  cell_angle_ = cell_angle;
+  sin_cell_angle_ = std::sin(cell_angle + cap_margin);
   bands_ = std::max(1, static_cast<int>(std::floor(pi / cell_angle)));
   band_height_ = pi / bands_;
   band_cells_.resize(bands_);

@@ -44,6 +44,10 @@ public:
 
 private:
   int band_of(std::size_t cell) const;
+  // A small margin on the cap so round-off in the band edges never drops a
+  // candidate; callers test candidates on the exact central angle.
+  static constexpr double cap_margin = 1e-9;
+  double cell_angle_ = 0, sin_cell_angle_ = 0; // sin(cell_angle + cap_margin)
   int bands_ = 1;
   double band_height_ = 0;
   std::vector<int> band_cells_;         // longitude cells per band
@@ -52,18 +56,18 @@ private:
 
 template <class F> void SphericalCellGrid::for_each_cell_in_cap(const Vec3& q, double rho, F&& f) const {
   constexpr double pi = std::numbers::pi, two_pi = 2 * std::numbers::pi;
-  // A small margin so round-off in the band edges never drops a candidate;
-  // callers test candidates on the exact central angle.
-  const double margin = 1e-9;
+  const double margin = cap_margin;
   const double lat = std::asin(std::clamp(q.z(), -1.0, 1.0));
   double lon = std::atan2(q.y(), q.x());
   if (lon < 0) lon += two_pi;
   const double r = rho + margin;
+  // sin(r) for the grid's own angle, the usual query, computed once.
+  const double sin_r = rho == cell_angle_ ? sin_cell_angle_ : std::sin(r);
   const int b0 = std::max(0, static_cast<int>(std::floor((lat - r + pi / 2) / band_height_)));
   const int b1 = std::min(bands_ - 1, static_cast<int>(std::floor((lat + r + pi / 2) / band_height_)));
   const bool contains_pole = std::abs(lat) + r >= pi / 2;
   double half_width = pi;
-  if (!contains_pole) half_width = std::asin(std::min(1.0, std::sin(r) / std::cos(lat)));
+  if (!contains_pole) half_width = std::asin(std::min(1.0, sin_r / std::cos(lat)));
   for (int b = b0; b <= b1; ++b) {
     const int nc = band_cells_[b];
     const std::size_t first = band_first_[b];

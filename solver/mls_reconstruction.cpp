@@ -20,22 +20,44 @@ bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index
                                 std::vector<double>& weight) const {
   index.clear();
   weight.clear();
-  std::vector<double>&w = w_, &xi = xi_, &eta = eta_;
-  w.clear();
-  xi.clear();
-  eta.clear();
+  std::vector<double>&w = w_, &xi = xi_, &eta = eta_, &arc = arc_;
+  std::vector<std::uint32_t>& candidate = candidate_;
+  candidate.clear();
+  search_.for_each_within(q, kernel_.support() / radius_,
+                          [&](std::size_t j) { candidate.push_back(static_cast<std::uint32_t>(j)); });
+  // The candidates' distances, kernel values and tangent coordinates in
+  // loops over all of them (no branch but the rare asin), then those with a
+  // positive weight compacted, in the search's order.
   const TangentFrame frame(q);
   const double inv_s = radius_ / smoothing_length_;
-  search_.for_each_within(q, kernel_.support() / radius_, [&](std::size_t j) {
-    const Vec3& p = points_[j];
-    const double wj = kernel_.value(radius_ * central_angle_from_chord((p - q).norm()));
-    if (!(wj > 0)) return;
-    index.push_back(static_cast<std::uint32_t>(j));
-    w.push_back(wj);
-    const Vec3 d = p - q;
-    xi.push_back(d.dot(frame.e1) * inv_s);
-    eta.push_back(d.dot(frame.e2) * inv_s);
-  });
+  const std::size_t m = candidate.size();
+  for (auto* a : {&w, &xi, &eta, &arc}) a->resize(m);
+  bool beyond_series = false;
+  for (std::size_t k = 0; k < m; ++k) {
+    const Vec3 d = points_[candidate[k]] - q;
+    const double chord = d.norm();
+    arc[k] = central_angle_from_chord_series(chord);
+    beyond_series = beyond_series || !chord_in_series_range(chord);
+    xi[k] = d.dot(frame.e1) * inv_s;
+    eta[k] = d.dot(frame.e2) * inv_s;
+  }
+  if (beyond_series)
+    for (std::size_t k = 0; k < m; ++k) arc[k] = central_angle_from_chord((points_[candidate[k]] - q).norm());
+  for (std::size_t k = 0; k < m; ++k) arc[k] *= radius_;
+  kernel_.values(arc.data(), w.data(), m);
+  index.resize(m);
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    index[n] = candidate[k];
+    w[n] = w[k];
+    xi[n] = xi[k];
+    eta[n] = eta[k];
+    n += w[k] > 0;
+  }
+  index.resize(n);
+  w.resize(n);
+  xi.resize(n);
+  eta.resize(n);
   if (index.empty()) return false;
   weight.assign(index.size(), 0.0);
   for (int order = degree_; order >= 1; --order) {

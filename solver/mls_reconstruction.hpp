@@ -61,7 +61,8 @@ private:
   mutable std::size_t fallbacks_ = 0;
   // Per-query storage, kept so that a query allocates nothing (the output
   // grid and every remap make one query per point).
-  mutable std::vector<double> w_, xi_, eta_;
+  mutable std::vector<double> w_, xi_, eta_, arc_;
+  mutable std::vector<std::uint32_t> candidate_;
   mutable FitWorkspace workspace_;
 };
 

@@ -2,7 +2,8 @@
 
 namespace sphsw {
 
-NeighbourGrid::NeighbourGrid(const std::vector<Vec3>& points, double cell_angle) : cells_(cell_angle) {
+NeighbourGrid::NeighbourGrid(const std::vector<Vec3>& points, double cell_angle)
+    : cells_(cell_angle), cell_angle_(cell_angle), chord_cell_angle_(2.0 * std::sin(0.5 * cell_angle)) {
   std::vector<double> x(points.size()), y(points.size()), z(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     x[i] = points[i].x();
@@ -13,7 +14,7 @@ NeighbourGrid::NeighbourGrid(const std::vector<Vec3>& points, double cell_angle)
 }
 
 NeighbourGrid::NeighbourGrid(const double* x, const double* y, const double* z, std::size_t n, double cell_angle)
-    : cells_(cell_angle) {
+    : cells_(cell_angle), cell_angle_(cell_angle), chord_cell_angle_(2.0 * std::sin(0.5 * cell_angle)) {
   build(x, y, z, n);
 }
 

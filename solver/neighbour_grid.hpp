@@ -28,6 +28,7 @@ private:
   void build(const double* x, const double* y, const double* z, std::size_t n);
 
   SphericalCellGrid cells_;
+  double cell_angle_, chord_cell_angle_; // the usual query's angle and its chord, 2 sin(angle / 2)
   std::vector<std::size_t> cell_start_; // CSR over cells
   std::vector<std::uint32_t> members_;  // point indices, grouped by cell
   std::vector<double> px_, py_, pz_;    // copies of the points, grouped by cell
@@ -37,7 +38,8 @@ template <class F> void NeighbourGrid::for_each_within(const Vec3& q, double rho
   // The angle test on the squared chord, |q - p|^2 <= (2 sin(rho/2))^2: the
   // chord comes from coordinate differences, exact to an ulp however close
   // the points, and needs no transcendental function per candidate.
-  const double chord_rho = 2.0 * std::sin(0.5 * rho), chord2_rho = chord_rho * chord_rho;
+  const double chord_rho = rho == cell_angle_ ? chord_cell_angle_ : 2.0 * std::sin(0.5 * rho);
+  const double chord2_rho = chord_rho * chord_rho;
   // A cell's candidates are tested in chunks without a branch (a third or
   // so pass: a branch per candidate would be mispredicted about as often),
   // the passing ones compacted, then visited in the cell's order.
