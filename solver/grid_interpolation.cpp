@@ -30,35 +30,40 @@ GridFields mls_to_grid(const Particles& p, const std::vector<double>& zeta_in, c
     if (have_zeta) fields.push_back(&zeta);
     mls.twice(fields);
   }
-  std::vector<std::uint32_t> index;
-  std::vector<double> weight;
   GridFields out;
   out.h.resize(grid.size());
   out.u.resize(grid.size());
   out.v.resize(grid.size());
   out.zeta.resize(grid.size());
-  for (std::size_t a = 0; a < grid.nlat(); ++a) {
+  std::vector<Vec3> queries;
+  std::vector<std::pair<std::size_t, std::size_t>> at; // (a, b) of each query
+  for (std::size_t a = 0; a < grid.nlat(); ++a)
     for (std::size_t b = 0; b < grid.nlon(); ++b) {
-      const std::size_t k = grid.index(a, b);
-      if (!mls.weights(grid.position(a, b, 1.0), index, weight)) {
-        // A hole in the particle set: NaN fails the validation loudly.
-        out.h[k] = out.u[k] = out.v[k] = out.zeta[k] = std::numeric_limits<double>::quiet_NaN();
-        continue;
-      }
-      double h = 0, z = 0;
-      Vec3 U = Vec3::Zero();
-      for (std::size_t t = 0; t < index.size(); ++t) {
-        const std::size_t j = index[t];
-        h += weight[t] * depth[j];
-        U += weight[t] * Vec3(u[j], v[j], w[j]);
-        if (have_zeta) z += weight[t] * zeta[j];
-      }
-      out.h[k] = h;
-      out.u[k] = U.dot(grid.east(a, b));
-      out.v[k] = U.dot(grid.north(a, b));
-      out.zeta[k] = have_zeta ? z : std::numeric_limits<double>::quiet_NaN();
+      queries.push_back(grid.position(a, b, 1.0));
+      at.emplace_back(a, b);
     }
-  }
+  mls.weights_at(queries, [&](std::size_t q, const std::vector<std::uint32_t>& index,
+                              const std::vector<double>& weight) {
+    const auto [a, b] = at[q];
+    const std::size_t k = grid.index(a, b);
+    if (index.empty()) {
+      // A hole in the particle set: NaN fails the validation loudly.
+      out.h[k] = out.u[k] = out.v[k] = out.zeta[k] = std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
+    double h = 0, z = 0;
+    Vec3 U = Vec3::Zero();
+    for (std::size_t t = 0; t < index.size(); ++t) {
+      const std::size_t j = index[t];
+      h += weight[t] * depth[j];
+      U += weight[t] * Vec3(u[j], v[j], w[j]);
+      if (have_zeta) z += weight[t] * zeta[j];
+    }
+    out.h[k] = h;
+    out.u[k] = U.dot(grid.east(a, b));
+    out.v[k] = U.dot(grid.north(a, b));
+    out.zeta[k] = have_zeta ? z : std::numeric_limits<double>::quiet_NaN();
+  });
   return out;
 }
 

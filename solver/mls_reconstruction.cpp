@@ -1,8 +1,11 @@
 #include "solver/mls_reconstruction.hpp"
 
 #include "solver/geometry.hpp"
+#include "solver/instruction_set.hpp"
 #include "solver/local_polynomial_fit.hpp"
+#include "solver/polynomial_fit_batch.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sphsw {
@@ -16,11 +19,7 @@ void MlsReconstruction::mark_support(const Vec3& q, std::vector<char>& mark) con
   search_.for_each_within(q, kernel_.support() / radius_, [&](std::size_t j) { mark[j] = 1; });
 }
 
-bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index,
-                                std::vector<double>& weight) const {
-  index.clear();
-  weight.clear();
-  std::vector<double>&w = w_, &xi = xi_, &eta = eta_, &arc = arc_;
+void MlsReconstruction::candidates(const Vec3& q, Neighbourhood& out) const {
   std::vector<std::uint32_t>& candidate = candidate_;
   candidate.clear();
   search_.for_each_within(q, kernel_.support() / radius_,
@@ -31,65 +30,133 @@ bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index
   const TangentFrame frame(q);
   const double inv_s = radius_ / smoothing_length_;
   const std::size_t m = candidate.size();
-  for (auto* a : {&w, &xi, &eta, &arc}) a->resize(m);
+  std::vector<double>& arc = arc_;
+  arc.resize(m);
+  for (auto* a : {&out.w, &out.xi, &out.eta}) a->resize(m);
   bool beyond_series = false;
   for (std::size_t k = 0; k < m; ++k) {
     const Vec3 d = points_[candidate[k]] - q;
     const double chord = d.norm();
     arc[k] = central_angle_from_chord_series(chord);
     beyond_series = beyond_series || !chord_in_series_range(chord);
-    xi[k] = d.dot(frame.e1) * inv_s;
-    eta[k] = d.dot(frame.e2) * inv_s;
+    out.xi[k] = d.dot(frame.e1) * inv_s;
+    out.eta[k] = d.dot(frame.e2) * inv_s;
   }
   if (beyond_series)
     for (std::size_t k = 0; k < m; ++k) arc[k] = central_angle_from_chord((points_[candidate[k]] - q).norm());
   for (std::size_t k = 0; k < m; ++k) arc[k] *= radius_;
-  kernel_.values(arc.data(), w.data(), m);
-  index.resize(m);
+  kernel_.values(arc.data(), out.w.data(), m);
+  out.index.resize(m);
   std::size_t n = 0;
   for (std::size_t k = 0; k < m; ++k) {
-    index[n] = candidate[k];
-    w[n] = w[k];
-    xi[n] = xi[k];
-    eta[n] = eta[k];
-    n += w[k] > 0;
+    out.index[n] = candidate[k];
+    out.w[n] = out.w[k];
+    out.xi[n] = out.xi[k];
+    out.eta[n] = out.eta[k];
+    n += out.w[k] > 0;
   }
-  index.resize(n);
-  w.resize(n);
-  xi.resize(n);
-  eta.resize(n);
-  if (index.empty()) return false;
-  weight.assign(index.size(), 0.0);
-  for (int order = degree_; order >= 1; --order) {
+  for (auto* a : {&out.w, &out.xi, &out.eta}) a->resize(n);
+  out.index.resize(n);
+}
+
+void MlsReconstruction::fall_back(Neighbourhood& h, std::vector<double>& weight) const {
+  for (int order = degree_ - 1; order >= 1; --order) {
     const bool solved = with_polynomial_fit<true>(order, workspace_, [&](auto fit) {
-      if (!fit.fit(index.size(), xi.data(), eta.data(), w.data())) return false;
+      if (!fit.fit(h.index.size(), h.xi.data(), h.eta.data(), h.w.data())) return false;
       fit.sample_weights(fit.constant_term(), weight.data());
       return true;
     });
-    if (!solved) continue;
-    if (order < degree_) ++fallbacks_;
-    return true;
+    if (solved) return;
   }
-  ++fallbacks_;
+  // No degree is determined: Shepard weights.
   double total = 0;
-  for (double x : w) total += x;
-  for (std::size_t k = 0; k < index.size(); ++k) weight[k] = w[k] / total;
-  return true;
+  for (double x : h.w) total += x;
+  for (std::size_t k = 0; k < h.index.size(); ++k) weight[k] = h.w[k] / total;
+}
+
+namespace {
+// Eight queries' fits at once (polynomial_fit_batch.hpp): the neighbourhoods'
+// samples transposed into lanes, the fit, the constant term's weights.
+template <int Degree>
+void constant_weights(const MlsReconstruction::Neighbourhood* h, int lanes, std::vector<double>* weight, bool* ok,
+                      LaneArray& xi, LaneArray& eta, LaneArray& w) {
+  std::size_t samples = 0;
+  for (int l = 0; l < lanes; ++l) samples = std::max(samples, h[l].index.size());
+  xi.resize(samples);
+  eta.resize(samples);
+  w.resize(samples);
+  for (int l = 0; l < lane_count; ++l) {
+    const std::size_t n = l < lanes ? h[l].index.size() : 0;
+    for (std::size_t k = 0; k < n; ++k) xi[k][l] = h[l].xi[k], eta[k][l] = h[l].eta[k], w[k][l] = h[l].w[k];
+    for (std::size_t k = n; k < samples; ++k) xi[k][l] = eta[k][l] = w[k][l] = 0.0;
+  }
+  PolynomialFitBatch<Degree, true> fit;
+  fit.fit(static_cast<int>(samples), xi.data(), eta.data(), w.data(), ok, fit.constant_term(), fit.constant_term());
+  for (int l = 0; l < lanes; ++l) {
+    // Fewer samples than terms: singular however the pivots round.
+    ok[l] = ok[l] && h[l].index.size() >= static_cast<std::size_t>(fit.terms);
+    weight[l].resize(h[l].index.size());
+  }
+  for (std::size_t k = 0; k < samples; ++k) {
+    Lanes out, unused;
+    fit.sample_weights(xi[k], eta[k], w[k], out, unused);
+    for (int l = 0; l < lanes; ++l)
+      if (ok[l] && k < h[l].index.size()) weight[l][k] = out[l];
+  }
+}
+} // namespace
+
+void MlsReconstruction::weights_at(const std::vector<Vec3>& queries, const WeightsVisitor& visit) const {
+  with_instruction_set(instruction_set_in_use(), [&] {
+    Neighbourhood h[lane_count];
+    std::vector<double> weight[lane_count];
+    LaneArray xi, eta, w;
+    for (std::size_t first = 0; first < queries.size(); first += lane_count) {
+      const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, queries.size() - first));
+      for (int l = 0; l < lanes; ++l) candidates(queries[first + static_cast<std::size_t>(l)], h[l]);
+      bool ok[lane_count];
+      if (degree_ == 1) constant_weights<1>(h, lanes, weight, ok, xi, eta, w);
+      if (degree_ == 2) constant_weights<2>(h, lanes, weight, ok, xi, eta, w);
+      if (degree_ == 3) constant_weights<3>(h, lanes, weight, ok, xi, eta, w);
+      for (int l = 0; l < lanes; ++l) {
+        if (!h[l].index.empty() && !ok[l]) {
+          ++fallbacks_;
+          fall_back(h[l], weight[l]);
+        }
+        visit(first + static_cast<std::size_t>(l), h[l].index, weight[l]);
+      }
+    }
+  });
+}
+
+bool MlsReconstruction::weights(const Vec3& q, std::vector<std::uint32_t>& index,
+                                std::vector<double>& weight) const {
+  bool found = false;
+  weights_at({q}, [&](std::size_t, const std::vector<std::uint32_t>& i, const std::vector<double>& wt) {
+    index = i;
+    weight = wt;
+    found = !i.empty();
+  });
+  return found;
 }
 
 void MlsReconstruction::twice(const std::vector<std::vector<double>*>& fields, const std::vector<char>* only) const {
   std::vector<std::vector<double>> fitted(fields.size(), std::vector<double>(points_.size(), 0.0));
-  std::vector<std::uint32_t> index;
-  std::vector<double> weight;
-  for (std::size_t j = 0; j < points_.size(); ++j) {
-    if (only && !(*only)[j]) continue;
-    weights(points_[j], index, weight); // never empty: j is in its own support
+  std::vector<std::size_t> at;
+  std::vector<Vec3> queries;
+  for (std::size_t j = 0; j < points_.size(); ++j)
+    if (!only || (*only)[j]) {
+      at.push_back(j);
+      queries.push_back(points_[j]);
+    }
+  // Never empty: j is in its own support.
+  weights_at(queries, [&](std::size_t q, const std::vector<std::uint32_t>& index, const std::vector<double>& weight) {
     for (std::size_t f = 0; f < fields.size(); ++f) {
       double s = 0;
       for (std::size_t t = 0; t < index.size(); ++t) s += weight[t] * (*fields[f])[index[t]];
-      fitted[f][j] = s;
+      fitted[f][at[q]] = s;
     }
-  }
+  });
   for (std::size_t f = 0; f < fields.size(); ++f)
     for (std::size_t j = 0; j < points_.size(); ++j)
       if (!only || (*only)[j]) (*fields[f])[j] = 2 * (*fields[f])[j] - fitted[f][j];

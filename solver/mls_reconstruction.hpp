@@ -19,6 +19,7 @@
 #include "solver/particles.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace sphsw {
@@ -34,6 +35,21 @@ public:
   // in the value there: f(q) = sum_k weight[k] f_{index[k]}. Weights sum to 1
   // (the constant is in the basis). Returns false when no particle is near.
   bool weights(const Vec3& unit_query, std::vector<std::uint32_t>& index, std::vector<double>& weight) const;
+
+  // The same for many queries: visit(q, index, weight) for each queries[q]
+  // in order (index empty when no particle is near). Eight queries are
+  // fitted at once (polynomial_fit_batch.hpp); the weights are each query's
+  // own, whatever the others.
+  using WeightsVisitor =
+      std::function<void(std::size_t, const std::vector<std::uint32_t>&, const std::vector<double>&)>;
+  void weights_at(const std::vector<Vec3>& unit_queries, const WeightsVisitor& visit) const;
+
+  // A query's particles with positive weight W(r_qj), in the search's order,
+  // and their tangent-plane coordinates in units of H.
+  struct Neighbourhood {
+    std::vector<std::uint32_t> index;
+    std::vector<double> w, xi, eta;
+  };
 
   // Tukey's twicing of fields known at the particles: each f_j becomes
   // 2 f_j - (S f)_j, S this fit evaluated at the particles themselves. The
@@ -61,7 +77,12 @@ private:
   mutable std::size_t fallbacks_ = 0;
   // Per-query storage, kept so that a query allocates nothing (the output
   // grid and every remap make one query per point).
-  mutable std::vector<double> w_, xi_, eta_, arc_;
+  void candidates(const Vec3& unit_query, Neighbourhood& out) const;
+  // A query whose fit of the requested degree is not determined: the next
+  // lower degrees, then Shepard weights.
+  void fall_back(Neighbourhood& h, std::vector<double>& weight) const;
+
+  mutable std::vector<double> arc_;
   mutable std::vector<std::uint32_t> candidate_;
   mutable FitWorkspace workspace_;
 };

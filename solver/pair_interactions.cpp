@@ -1,7 +1,7 @@
 #include "solver/pair_interactions.hpp"
 
 #include "solver/geometry.hpp"
-#include "solver/gradient_fit_batch.hpp"
+#include "solver/polynomial_fit_batch.hpp"
 #include "solver/local_polynomial_fit.hpp"
 
 #include <Eigen/Dense>
@@ -205,7 +205,7 @@ void fit_one_particle(const Particles& p, std::size_t i, double radius, double s
 }
 
 // The fits of 'Degree' for the owned particles, eight at a time
-// (gradient_fit_batch.hpp); the particles whose fit is not determined are
+// (polynomial_fit_batch.hpp); the particles whose fit is not determined are
 // returned for fit_one_particle.
 template <int Degree>
 void batched_gradient_weights(const Particles& p, double radius, double smoothing_length,
@@ -256,9 +256,9 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
       xi[k] = (dx * e1x + dy * e1y + dz * e1z) * inv_s;
       eta[k] = (dx * e2x + dy * e2y + dz * e2z) * inv_s;
     }
-    GradientFitBatch<Degree> fit;
+    PolynomialFitBatch<Degree, false> fit;
     bool ok[lane_count];
-    fit.fit(static_cast<int>(samples), xi.data(), eta.data(), w.data(), ok);
+    fit.fit(static_cast<int>(samples), xi.data(), eta.data(), w.data(), ok, fit.xi_term(), fit.eta_term());
     // Fewer samples than terms: singular however the pivots round.
     for (int l = 0; l < lane_count; ++l) ok[l] = ok[l] && count[l] >= static_cast<std::size_t>(fit.terms);
     for (std::size_t k = 0; k < samples; ++k) {

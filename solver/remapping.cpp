@@ -104,14 +104,15 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
     }
     mls.twice({&surface, &u, &v, &w}, mine < n ? &used : nullptr);
   }
-  std::vector<std::uint32_t> index;
-  std::vector<double> weight;
   Particles fresh;
   fresh.resize(mine);
   fresh.owned = mine;
-  for (std::size_t q = 0; q < mine; ++q) {
+  std::vector<Vec3> queries(mine);
+  for (std::size_t q = 0; q < mine; ++q) queries[q] = reference.points[wanted[q]];
+  mls.weights_at(queries, [&](std::size_t q, const std::vector<std::uint32_t>& index,
+                              const std::vector<double>& weight) {
     const std::size_t k = wanted[q];
-    if (!mls.weights(reference.points[k], index, weight))
+    if (index.empty())
       throw std::runtime_error("remap: no particle of the flow near reference particle " + std::to_string(k));
     double h = 0;
     Vec3 U = Vec3::Zero();
@@ -124,7 +125,7 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
     fresh.set_position(q, radius * reference.points[k]);
     fresh.h[q] = h - (topography ? wanted_bottom[q] : 0.0);
     fresh.set_velocity(q, tangent_part(U, reference.points[k]));
-  }
+  });
   outcome.fallbacks = mls.fallbacks();
   if (method.summation) {
     if (mine != n) throw std::logic_error("remap: the summation depth's mass refit needs the whole set on each rank");

@@ -1,12 +1,15 @@
 // The pair passes compiled for each instruction set (instruction_set.hpp)
-// and the batched least-squares fit (gradient_fit_batch.hpp): the same
+// and the batched least-squares fit (polynomial_fit_batch.hpp): the same
 // results to the bit on every set this machine runs, and the weights of the
 // one-particle fit (LocalPolynomialFit) to round-off, fallbacks included;
-// and the depth pass's short form (pair_weights) the full one's pairs.
+// the depth pass's short form (pair_weights) the full one's pairs; and the
+// batched MLS reconstruction the one-query fit.
 #include "solver/geometry.hpp"
 #include "solver/instruction_set.hpp"
 #include "solver/kernel.hpp"
 #include "solver/local_polynomial_fit.hpp"
+#include "solver/mls_reconstruction.hpp"
+#include "solver/neighbour_grid.hpp"
 #include "solver/neighbour_list.hpp"
 #include "solver/pair_interactions.hpp"
 #include "solver/particle_set.hpp"
@@ -200,4 +203,108 @@ TEST(PairWeights, AreTheDepthPassPairsAndCompleteToItsGeometry) {
     EXPECT_TRUE(same_bits(part.cos_angle, full.cos_angle)) << n;
     EXPECT_TRUE(same_bits(part.dw_over_sin, full.dw_over_sin)) << n;
   }
+}
+
+namespace {
+// Largest difference between MlsReconstruction's batched weights and those
+// of LocalPolynomialFit<2, true> on the same neighbourhood (the search's
+// order), relative to the query's largest weight, over queries with at
+// least 'fewest' neighbours; counts the queries whose quadratic fit is not
+// determined in the one-query fit.
+double mls_against_one_query(const std::vector<Vec3>& points, const SphericalKernel& kernel, double H,
+                             const std::vector<Vec3>& queries, std::size_t fewest, int& undetermined) {
+  const MlsReconstruction mls(points, kernel, a, H, 2);
+  const NeighbourGrid grid(points, kernel.support() / a);
+  double worst = 0;
+  FitWorkspace workspace;
+  mls.weights_at(queries, [&](std::size_t q, const std::vector<std::uint32_t>& index,
+                              const std::vector<double>& weight) {
+    const TangentFrame frame(queries[q]);
+    std::vector<std::uint32_t> near;
+    std::vector<double> w, xi, eta;
+    grid.for_each_within(queries[q], kernel.support() / a, [&](std::size_t j) {
+      const Vec3 d = points[j] - queries[q];
+      const double wj = kernel.value(a * central_angle_from_chord(d.norm()));
+      if (!(wj > 0)) return;
+      near.push_back(static_cast<std::uint32_t>(j));
+      w.push_back(wj);
+      xi.push_back(d.dot(frame.e1) * a / H);
+      eta.push_back(d.dot(frame.e2) * a / H);
+    });
+    EXPECT_EQ(index, near);
+    std::vector<double> reference(near.size());
+    LocalPolynomialFit<2, true> fit(workspace);
+    if (!fit.fit(near.size(), xi.data(), eta.data(), w.data())) {
+      ++undetermined;
+      return;
+    }
+    fit.sample_weights(fit.constant_term(), reference.data());
+    if (near.size() < fewest) return;
+    double difference = 0, largest = 0;
+    for (std::size_t k = 0; k < near.size(); ++k) {
+      difference = std::max(difference, std::abs(weight[k] - reference[k]));
+      largest = std::max(largest, std::abs(reference[k]));
+    }
+    worst = std::max(worst, difference / largest);
+  });
+  return worst;
+}
+
+std::vector<Vec3> random_unit_vectors(std::size_t n) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  std::vector<Vec3> v(n);
+  for (auto& x : v) x = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+  return v;
+}
+} // namespace
+
+TEST(MlsBatch, WeightsAreTheOneQueryFit) {
+  // The remap's reconstruction (quadratic with its constant, support 2 H,
+  // ~27 neighbours) at 2000 random points of a disordered set of 2562: the
+  // batched weights are the one-query fit's to round-off times the normal
+  // matrix's condition (measured 3.2e-15 of the largest weight).
+  const Arrangement s = disordered_set(2562, 2.0);
+  std::vector<Vec3> points(s.p.owned);
+  for (std::size_t i = 0; i < s.p.owned; ++i) points[i] = s.p.position(i) / a;
+  int undetermined = 0;
+  const double difference = mls_against_one_query(points, *s.kernel, s.H, random_unit_vectors(2000), 0, undetermined);
+  std::printf("relative difference %.2e, %d undetermined\n", difference, undetermined);
+  EXPECT_LT(difference, 1e-12);
+  EXPECT_EQ(undetermined, 0);
+}
+
+TEST(MlsBatch, FallsBackWhereTheFitIsNotDetermined) {
+  // A support of 0.9 H: about 6 neighbours per query, often fewer than the
+  // quadratic's 6 terms. The batched reconstruction must fall back (the
+  // count) and, where the fit is determined with samples to spare (9 or
+  // more), agree with the one-query fit (measured 8e-14) and keep the
+  // weights' sum at 1 (measured 1.7e-13). With fewer samples the fit is
+  // nearly an interpolation, its condition near the 1e-12 limit (sums off
+  // 1 by 2.5e-8 were seen), as for the gradient fit.
+  const Arrangement s = disordered_set(2562, 0.9);
+  std::vector<Vec3> points(s.p.owned);
+  for (std::size_t i = 0; i < s.p.owned; ++i) points[i] = s.p.position(i) / a;
+  const MlsReconstruction mls(points, *s.kernel, a, s.H, 2);
+  const auto queries = random_unit_vectors(2000);
+  std::size_t empty = 0;
+  double sum_error = 0; // |sum of the weights - 1| (the constant is in every basis, Shepard's too)
+  mls.weights_at(queries, [&](std::size_t, const std::vector<std::uint32_t>& index, const std::vector<double>& w) {
+    if (index.empty()) {
+      ++empty;
+      return;
+    }
+    double total = 0;
+    for (double x : w) total += x;
+    if (index.size() >= 9) sum_error = std::max(sum_error, std::abs(total - 1.0));
+  });
+  int undetermined = 0;
+  const double difference = mls_against_one_query(points, *s.kernel, s.H, queries, 9, undetermined);
+  std::printf("relative difference %.2e and weights' sum - 1 %.2e from 9 neighbours; %d undetermined, %zu "
+              "fallbacks, %zu empty\n",
+              difference, sum_error, undetermined, mls.fallbacks(), empty);
+  EXPECT_LT(sum_error, 1e-12);
+  EXPECT_GT(undetermined, 100); // the test needs fallbacks to test them
+  EXPECT_EQ(mls.fallbacks(), static_cast<std::size_t>(undetermined) - empty);
+  EXPECT_LT(difference, 1e-9);
 }
