@@ -61,6 +61,12 @@ inline Vec3 rotate_about_normal(const Vec3& v, const Vec3& n, double phi) {
   return std::cos(phi) * v + std::sin(phi) * n.cross(v);
 }
 
+// The same with cos(phi) and sin(phi) given (a kick rotates twice by one
+// angle: one sincos instead of two, the same bits).
+inline Vec3 rotate_about_normal(const Vec3& v, const Vec3& n, double cos_phi, double sin_phi) {
+  return cos_phi * v + sin_phi * n.cross(v);
+}
+
 // Moves a particle along its great circle for a time dt at constant speed,
 // transporting its velocity in parallel: the exact solution of the
 // constrained free motion DX/Dt = u, Du/Dt = -(|u|^2/a^2) X. This is the

@@ -459,9 +459,10 @@ void Simulation::kick(double dt) {
     // Coriolis, -f n x u, rotates u about n at the rate -f: split around the
     // force kick so that the half kick stays symmetric in time.
     const double half_turn = terms_.coriolis ? -2.0 * omega_.dot(n) * 0.5 * dt : 0.0;
-    if (half_turn != 0.0) U = rotate_about_normal(U, n, half_turn);
+    const double c = std::cos(half_turn), s = std::sin(half_turn);
+    if (half_turn != 0.0) U = rotate_about_normal(U, n, c, s);
     U += dt * Vec3(ax_[i], ay_[i], az_[i]);
-    if (half_turn != 0.0) U = rotate_about_normal(U, n, half_turn);
+    if (half_turn != 0.0) U = rotate_about_normal(U, n, c, s);
     p_.set_velocity(i, tangent_part(U, n));
   }
 }
