@@ -199,17 +199,17 @@ void fit_one_particle(const Particles& p, std::size_t i, double radius, double s
     }
     return;
   }
-  std::fill(&g.gx[begin], &g.gx[begin] + (end - begin), 0.0);
-  std::fill(&g.gy[begin], &g.gy[begin] + (end - begin), 0.0);
-  std::fill(&g.gz[begin], &g.gz[begin] + (end - begin), 0.0);
+  for (auto* weights : {&g.gx, &g.gy, &g.gz})
+    std::fill(weights->begin() + static_cast<std::ptrdiff_t>(begin),
+              weights->begin() + static_cast<std::ptrdiff_t>(end), 0.0);
 }
 
 // The fits of 'Degree' for the owned particles, eight at a time
 // (polynomial_fit_batch.hpp); the particles whose fit is not determined are
 // returned for fit_one_particle.
 template <int Degree>
-void batched_gradient_weights(const Particles& p, double radius, double smoothing_length,
-                                                 PairGeometry& g, std::vector<std::size_t>& undetermined) {
+void batched_gradient_weights(const Particles& p, double radius, double smoothing_length, PairGeometry& g,
+                              std::vector<std::size_t>& undetermined) {
   const double inv_a = 1.0 / radius, inv_s = radius / smoothing_length, inv_H = 1.0 / smoothing_length;
   // Per batch: the neighbours' positions and weights gathered lane by lane
   // into memory (a lane's pairs are contiguous), then everything else on
@@ -233,10 +233,10 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
       const double values[9] = {f.n.x(), f.n.y(), f.n.z(), f.e1.x(), f.e1.y(), f.e1.z(), f.e2.x(), f.e2.y(), f.e2.z()};
       for (int c = 0; c < 9; ++c) frame[c][l] = values[c];
     }
-    Lanes basis[9];
-    for (int c = 0; c < 9; ++c) std::memcpy(&basis[c], frame[c], sizeof(Lanes));
-    const Lanes &nx = basis[0], &ny = basis[1], &nz = basis[2], &e1x = basis[3], &e1y = basis[4], &e1z = basis[5],
-                &e2x = basis[6], &e2y = basis[7], &e2z = basis[8];
+    Lanes axes[9];
+    for (int c = 0; c < 9; ++c) std::memcpy(&axes[c], frame[c], sizeof(Lanes));
+    const Lanes &nx = axes[0], &ny = axes[1], &nz = axes[2], &e1x = axes[3], &e1y = axes[4], &e1z = axes[5],
+                &e2x = axes[6], &e2y = axes[7], &e2z = axes[8];
     for (LaneArray* array : {&xj, &yj, &zj, &xi, &eta, &w, &gx, &gy, &gz}) array->resize(samples);
     for (int l = 0; l < lane_count; ++l) {
       // A lane's samples beyond its count: the particle itself (tangent
