@@ -9,7 +9,6 @@
 // to the bit: only the speed depends on the machine (tests check it).
 #pragma once
 
-#include <string>
 #include <vector>
 
 namespace sphsw {

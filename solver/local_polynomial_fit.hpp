@@ -44,6 +44,20 @@ struct TangentFrame {
   }
 };
 
+// Exponents of xi and of eta of monomial m of the order 1, xi, eta, xi^2,
+// xi eta, eta^2, xi^3, ... (m = 0 the constant): what a basis term is, for
+// the fits here and in polynomial_fit_batch.hpp.
+constexpr int monomial_degree(int m) {
+  int d = 0;
+  while ((d + 1) * (d + 2) / 2 <= m) ++d;
+  return d;
+}
+constexpr int monomial_eta_power(int m) {
+  const int d = monomial_degree(m);
+  return m - d * (d + 1) / 2;
+}
+constexpr int monomial_xi_power(int m) { return monomial_degree(m) - monomial_eta_power(m); }
+
 // Storage that fits borrow for their sample matrices: the caller keeps one
 // across the fits of a loop, so that a fit per particle allocates nothing.
 struct FitWorkspace {
@@ -133,17 +147,6 @@ public:
   static constexpr int eta_term() { return 2 - first; }
 
 private:
-  // Exponents (of xi, of eta) of the basis terms, in the basis's order.
-  static constexpr int xi_power(int t) {
-    int d = 0;
-    while ((d + 1) * (d + 2) / 2 <= t + first) ++d;
-    return d - (t + first - d * (d + 1) / 2);
-  }
-  static constexpr int eta_power(int t) {
-    int d = 0;
-    while ((d + 1) * (d + 2) / 2 <= t + first) ++d;
-    return t + first - d * (d + 1) / 2;
-  }
   // The distinct moments of G's lower triangle, each with the first entry
   // (a, b), a >= b in column order, that has it: P column a, W P column b.
   struct MomentTable {
@@ -156,7 +159,8 @@ private:
     int p[terms * terms] = {}, q[terms * terms] = {};
     for (int b = 0; b < terms; ++b)
       for (int a = b; a < terms; ++a) {
-        const int pa = xi_power(a) + xi_power(b), qa = eta_power(a) + eta_power(b);
+        const int pa = monomial_xi_power(a + first) + monomial_xi_power(b + first);
+        const int qa = monomial_eta_power(a + first) + monomial_eta_power(b + first);
         int m = 0;
         while (m < t.count && !(p[m] == pa && q[m] == qa)) ++m;
         if (m == t.count) {

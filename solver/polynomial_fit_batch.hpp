@@ -15,6 +15,7 @@
 // (w_k phi_k) . z; the two agree to round-off (tests).
 #pragma once
 
+#include "solver/local_polynomial_fit.hpp"
 #include "solver/simd_lanes.hpp"
 
 namespace sphsw {
@@ -71,7 +72,9 @@ public:
     }
     Lanes G[terms][terms];
     for (int b = 0; b < terms; ++b)
-      for (int a = b; a < terms; ++a) G[a][b] = moment[xi_power(a) + xi_power(b)][eta_power_of(a) + eta_power_of(b)];
+      for (int a = b; a < terms; ++a)
+        G[a][b] = moment[monomial_xi_power(a + first) + monomial_xi_power(b + first)]
+                        [monomial_eta_power(a + first) + monomial_eta_power(b + first)];
     // G = L L^T, LocalPolynomialFit::factorise() in every lane.
     Lanes smallest = broadcast(1e300), largest = Lanes{};
     LaneMask positive = LaneMask{} - 1;
@@ -127,18 +130,6 @@ public:
   }
 
 private:
-  // Exponents of xi and eta of basis term t.
-  static constexpr int xi_power(int t) {
-    int d = 0;
-    while ((d + 1) * (d + 2) / 2 <= t + first) ++d;
-    return d - (t + first - d * (d + 1) / 2);
-  }
-  static constexpr int eta_power_of(int t) {
-    int d = 0;
-    while ((d + 1) * (d + 2) / 2 <= t + first) ++d;
-    return t + first - d * (d + 1) / 2;
-  }
-
   Lanes L_[terms][terms];      // strictly lower part of the Cholesky factor
   Lanes inverse_pivot_[terms]; // 1 / L_jj
   Lanes z1_[terms], z2_[terms];

@@ -34,7 +34,6 @@ public:
   Lanes& operator[](std::size_t k) { return storage_[k].value; }
   const Lanes& operator[](std::size_t k) const { return storage_[k].value; }
   const Lanes* data() const { return &storage_.data()->value; }
-  std::size_t size() const { return storage_.size(); }
 
 private:
   struct alignas(64) Element {
