@@ -17,6 +17,7 @@ void NeighbourList::build(const Particles& p, double support, double skin, doubl
   } else {
     search(p, support, skin, radius);
     if (remember) {
+      ++configurations_;
       r.id = p.id;
       r.x = p.x;
       r.y = p.y;
@@ -29,6 +30,7 @@ void NeighbourList::build(const Particles& p, double support, double skin, doubl
       r.index = index;
     }
   }
+  configuration_ = remember ? configurations_ : 0;
   x0_.assign(p.x.begin(), p.x.end());
   y0_.assign(p.y.begin(), p.y.end());
   z0_.assign(p.z.begin(), p.z.end());
@@ -77,6 +79,10 @@ void NeighbourList::search(const Particles& p, double support, double skin, doub
     const std::uint32_t j = static_cast<std::uint32_t>(by_id[t] & 0xffffffffu);
     for (std::size_t k = found_start[t]; k < found_start[t + 1]; ++k) index[fill[found[k]]++] = j;
   }
+}
+
+bool NeighbourList::at_build_positions(const Particles& p) const {
+  return p.x == x0_ && p.y == y0_ && p.z == z0_;
 }
 
 bool NeighbourList::needs_rebuild(const Particles& p) const {

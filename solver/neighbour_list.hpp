@@ -26,6 +26,15 @@ public:
   // Whether the particles moved far enough since build() to invalidate it.
   bool needs_rebuild(const Particles& p) const;
 
+  // Nonzero when the last build() was a remembering one: the same number
+  // for every build at one remembered configuration (restored or first
+  // remembered), a new one whenever another configuration is remembered.
+  // With at_build_positions(), what a caller keying its own per-pair
+  // results by the configuration needs (Simulation's reference-set pairs).
+  std::uint64_t remembered_configuration() const { return configuration_; }
+  // Whether every particle is still exactly where it was at build().
+  bool at_build_positions(const Particles& p) const;
+
   std::size_t owned() const { return start.empty() ? 0 : start.size() - 1; }
   std::size_t pairs() const { return index.size(); }
 
@@ -38,6 +47,7 @@ private:
   std::vector<double> x0_, y0_, z0_; // positions at build time
   double allowed_ = 0;               // half the skin [m]
   double radius_ = 1;
+  std::uint64_t configuration_ = 0, configurations_ = 0; // remembered_configuration(), and how many so far
 
   // The remembered configuration and its list.
   struct Remembered {

@@ -123,7 +123,9 @@ std::vector<SettingOption> make_options() {
                               {0.0, 100.0}, [](auto& s) -> auto& { return s.simulation.scheme.contact_strength; }));
   all.push_back(number_option("cfl", "cfl", "Courant number on (sqrt(g h) + |u|) and H", {0.0, 2.0, true, false},
                               [](auto& s) -> auto& { return s.simulation.cfl; }));
-  all.push_back(number_option("skin", "skin", "Verlet skin, fraction of the kernel support", {0.0, 1.0},
+  all.push_back(number_option("skin", "skin", "Verlet skin, fraction of the kernel support, in [0, 1]: the largest; a remapping run takes "
+                              "less when its initial flow keeps a list for a remap cycle with less (at least the "
+                              "smaller of 0.3 and this; the run file's verlet_skin is the one used)", {0.0, 1.0},
                               [](auto& s) -> auto& { return s.simulation.scheme.skin; }));
   all.push_back(number_option("diagnostics-every", "diagnostics_every", "Steps between diagnostics (1 to 1e9)",
                               {1.0, 1e9, false, false, true},

@@ -54,11 +54,19 @@ InitialisationReport Simulation::initialise() {
     p_.set_position(i, radius_ * points[i]);
   }
   order_by_cell(points);
+  double fastest = 0, fastest_signal = 0; // |u| and sqrt(g h) + |u| of the initial state, all particles
+  for (std::size_t i = 0; terms_.momentum && i < n; ++i) {
+    const Vec3 X = p_.position(i);
+    const double speed = case_.velocity(X).norm();
+    fastest = std::max(fastest, speed);
+    fastest_signal = std::max(fastest_signal, std::sqrt(gravity_ * std::max(case_.depth(X), 0.0)) + speed);
+  }
+  skin_ = list_skin(fastest, fastest_signal);
   lap(report.seconds.points);
   if (!terms_.momentum) {
     // Advection only: the tracer is carried, not summed; no masses to fit.
     // (Replicated still: no pair sums follow, only this neighbour count.)
-    list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
+    list_.build(p_, kernel_->support(), skin_, radius_);
     volume_.assign(n, 4 * std::numbers::pi * radius_ * radius_ / static_cast<double>(n));
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 X = p_.position(i);
@@ -100,7 +108,7 @@ InitialisationReport Simulation::initialise() {
   lap(report.seconds.fit);
   evaluate_initial_forces(true);
   lap(report.seconds.forces);
-  unsigned long long pairs = geometry_.pairs();
+  unsigned long long pairs = this->pairs().pairs();
   MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, settings_.communicator);
   report.mean_neighbours = static_cast<double>(pairs) / static_cast<double>(n);
   return report;
@@ -127,6 +135,13 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
   std::vector<Vec3> points(n);
   for (std::size_t i = 0; i < n; ++i) points[i] = p_.position(i) / radius_;
   report.point_quality = point_set_quality(points);
+  double fastest = 0, fastest_signal = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double speed = p_.velocity(i).norm();
+    fastest = std::max(fastest, speed);
+    fastest_signal = std::max(fastest_signal, std::sqrt(gravity_ * std::max(p_.h[i], 0.0)) + speed);
+  }
+  skin_ = list_skin(fastest, fastest_signal); // the results do not depend on it: a restart may differ
   if (!terms_.momentum) {
     if (state.volume.size() != n) throw std::invalid_argument("restart: the snapshot has no particle volumes");
     volume_ = state.volume;
@@ -160,9 +175,10 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
   distribute(fields);
   if (settings_.scheme.depth == DepthEquation::continuity || settings_.scheme.remap_every > 0)
     reference_ = make_reference_set(initial_points(n, settings_.point_set, settings_.jitter, settings_.jitter_seed),
-                                    *kernel_, radius_, settings_.scheme.skin, *decomposition_,
+                                    *kernel_, radius_, skin_, *decomposition_,
                                     settings_.communicator);
   std::vector<double> depth; // the pair geometry (and count) only: h is the snapshot's
+  use_reference_pairs_ = false;
   summation_depth(p_, list_, *kernel_, radius_, geometry_, depth);
   if (settings_.scheme.gradient == PressureGradient::least_squares) {
     least_squares_gradient_weights(p_, radius_, H_, 3, geometry_); // the next step's first depth update uses them
@@ -174,7 +190,24 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
   return report;
 }
 
-double Simulation::search_angle() const { return kernel_->support() * (1 + settings_.scheme.skin) / radius_; }
+double Simulation::list_skin(double fastest, double fastest_signal) const {
+  const double largest = settings_.scheme.skin;
+  // Without remaps lists are searched whenever one runs out, however long
+  // it lasts; 0.3 ran 10 % faster than 0.15 at N = 40962 (W6, the summation
+  // scheme: rebuilds every 4 steps instead of 2). Advection builds a list
+  // once, to count neighbours.
+  const double usual = std::min(largest, 0.3);
+  if (!terms_.momentum || settings_.scheme.remap_every <= 0 || !(fastest_signal > 0)) return usual;
+  // A step moves a particle at most |u| dt = cfl H |u| / max(sqrt(g h) + |u|)
+  // (stable_time_step()), and a list allows skin * R / 2 = skin * H of
+  // motion, so remap_every steps need skin >= remap_every cfl |u|_max /
+  // max(sqrt(g h) + |u|). Margin 1.5: flows speed up (W5 at N = 2562 needed
+  // 1.8 times its initial figure, W2, W3, GAL and W6 1.0-1.2).
+  const double needed = 1.5 * settings_.scheme.remap_every * settings_.cfl * fastest / fastest_signal;
+  return std::clamp(needed, usual, largest);
+}
+
+double Simulation::search_angle() const { return kernel_->support() * (1 + skin_) / radius_; }
 
 std::vector<ParticleField> Simulation::lagged_fields() {
   std::vector<ParticleField> fields;
@@ -198,7 +231,7 @@ void Simulation::distribute(const std::vector<ParticleField>& replicated_fields)
   exchange_->migrate(p_, replicated_fields, *decomposition_, radius_);
   exchange_->build_ghosts(p_, replicated_fields, *decomposition_, search_angle(), radius_);
   // Remembered: every remap distributes the same reference set again.
-  list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_, true);
+  list_.build(p_, kernel_->support(), skin_, radius_, true);
 }
 
 void Simulation::redistribute() {
@@ -215,7 +248,7 @@ void Simulation::redistribute() {
   std::vector<ParticleField> carried = lagged_fields();
   exchange_->migrate(p_, carried, *decomposition_, radius_);
   exchange_->build_ghosts(p_, carried, *decomposition_, search_angle(), radius_);
-  list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_);
+  list_.build(p_, kernel_->support(), skin_, radius_);
 }
 
 ParticleSnapshot Simulation::snapshot(int root) const {
@@ -284,23 +317,41 @@ void Simulation::update_pairs(bool want_vorticity) {
   const bool least_squares = scheme.gradient == PressureGradient::least_squares;
   const bool viscous = scheme.viscosity_alpha > 0 || scheme.viscosity_beta > 0;
   const bool contact = scheme.contact_radius * spacing_ > 0 && scheme.contact_strength > 0;
-  if (continuity && least_squares && !want_vorticity && !viscous && !contact) {
+  const bool weights_only = continuity && least_squares && !want_vorticity && !viscous && !contact;
+  // With the continuity depth the pair geometry and g_ij depend on the
+  // positions alone (the depth sum is not read): at a remembered
+  // configuration (the reference set, which every remap restores: the same
+  // particles at the same places in the same order, ghosts included) they
+  // are those computed there before, to the bit. Kept complete once a step
+  // wanted it so (a diagnostic step's remap); complete pairs serve a step
+  // that wants W_ij alone with the same values.
+  const std::uint64_t configuration = list_.remembered_configuration();
+  const bool at_reference = continuity && configuration != 0 && list_.at_build_positions(p_);
+  use_reference_pairs_ = at_reference;
+  if (at_reference && reference_pairs_configuration_ == configuration &&
+      (weights_only || reference_pairs_.complete())) {
+    gradient_fallbacks_ += reference_pairs_.fit_fallbacks; // counted as if fitted again
+    return;
+  }
+  PairGeometry& g = at_reference ? reference_pairs_ : geometry_;
+  if (weights_only) {
     // What pair_forces() then reads (its least-squares loop) and the fit
     // needs: the pairs and W_ij, no depth sum, c_ij or q_ij.
-    pair_weights(p_, list_, *kernel_, radius_, geometry_);
+    pair_weights(p_, list_, *kernel_, radius_, g);
   } else {
-    summation_depth(p_, list_, *kernel_, radius_, geometry_, continuity ? summed_depth_ : p_.h);
+    summation_depth(p_, list_, *kernel_, radius_, g, continuity ? summed_depth_ : p_.h);
   }
   if (settings_.scheme.gradient == PressureGradient::least_squares) {
     // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error
     // from 1.0e-2 (corrected SPH) to 5.0e-5 (docs/solver.md).
-    least_squares_gradient_weights(p_, radius_, H_, 3, geometry_);
-    gradient_fallbacks_ += geometry_.fit_fallbacks;
+    least_squares_gradient_weights(p_, radius_, H_, 3, g);
+    gradient_fallbacks_ += g.fit_fallbacks;
   }
+  if (at_reference) reference_pairs_configuration_ = configuration;
 }
 
 void Simulation::carry_depth(double dt, double t, bool source_first) {
-  surface_divergence(p_, geometry_, divergence_);
+  surface_divergence(p_, pairs(), divergence_);
   if (!terms_.forcing) {
     for (std::size_t i = 0; i < p_.owned; ++i) p_.h[i] *= std::exp(-divergence_[i] * dt);
     return;
@@ -373,7 +424,7 @@ void Simulation::remap(bool want_vorticity) {
     // every rank remaps all of it, then keeps its own.
     std::vector<std::size_t> all(n);
     std::iota(all.begin(), all.end(), std::size_t{0});
-    p_ = remap_to_reference_set(flow, reference_, all, MPI_COMM_SELF, *kernel_, radius_, H_, settings_.scheme.skin,
+    p_ = remap_to_reference_set(flow, reference_, all, MPI_COMM_SELF, *kernel_, radius_, H_, skin_,
                                 method, flow_bottom, bottom_at(all), outcome);
     order_by_cell(reference_.points);
     distribute({});
@@ -393,12 +444,12 @@ void Simulation::remap(bool want_vorticity) {
         if (reference_decomposition_->owner_of(unit(k)) == exchange_->rank()) reference_owned_.push_back(k);
     }
     p_ = remap_to_reference_set(flow, reference_, reference_owned_, settings_.communicator, *kernel_, radius_, H_,
-                                settings_.scheme.skin, method, flow_bottom, bottom_at(reference_owned_), outcome);
+                                skin_, method, flow_bottom, bottom_at(reference_owned_), outcome);
     decomposition_ = std::make_unique<DomainDecomposition>(*reference_decomposition_);
     // Nothing moves; migrate() puts the owned particles in curve order.
     exchange_->migrate(p_, {}, *decomposition_, radius_);
     exchange_->build_ghosts(p_, {}, *decomposition_, search_angle(), radius_);
-    list_.build(p_, kernel_->support(), settings_.scheme.skin, radius_, true);
+    list_.build(p_, kernel_->support(), skin_, radius_, true);
   }
   remap_mass_correction_ = std::max(remap_mass_correction_, std::abs(1.0 - outcome.mass_scale));
   evaluate_initial_forces(want_vorticity);
@@ -429,7 +480,7 @@ void Simulation::evaluate_forces(bool want_vorticity, double t) {
   fs.bottom = terms_.topography ? &bottom_ : nullptr;
   fs.contact_radius = settings_.scheme.contact_radius * spacing_;
   fs.contact_strength = settings_.scheme.contact_strength;
-  pair_forces(p_, geometry_, fs, radius_, forces_);
+  pair_forces(p_, pairs(), fs, radius_, forces_);
   // Lagged inputs of the viscosity switch for the next evaluation; the
   // ghosts' entries are refreshed before it.
   switch_ = forces_.balsara;
@@ -559,11 +610,11 @@ void Simulation::step(double dt, bool want_vorticity) {
 
 void Simulation::measure_disorder_now(DiagnosticRecord& d) const {
   std::vector<double> deviation, moment, nearest;
-  if (geometry_.complete()) {
-    particle_disorder(p_, geometry_, kernel_->value(0.0), H_, radius_, deviation, moment, nearest);
+  if (pairs().complete()) {
+    particle_disorder(p_, pairs(), kernel_->value(0.0), H_, radius_, deviation, moment, nearest);
   } else {
     // A step that did not want the diagnostics left c_ij and q_ij out.
-    PairGeometry g = geometry_;
+    PairGeometry g = pairs();
     complete_pair_geometry(p_, *kernel_, radius_, g);
     particle_disorder(p_, g, kernel_->value(0.0), H_, radius_, deviation, moment, nearest);
   }

@@ -140,6 +140,9 @@ public:
   const SphericalKernel& kernel() const { return *kernel_; }
   double smoothing_length() const { return H_; }
   const NeighbourList& neighbours() const { return list_; }
+  // The Verlet skin this run uses, a fraction of the support (at most the
+  // settings' skin: list_skin()).
+  double skin() const { return skin_; }
 
   // Mass, energy, enstrophy, angular momentum, h bounds and CFL of the
   // current state (needs the vorticity: call after a step with
@@ -152,6 +155,9 @@ private:
   // Migration, re-balancing and new ghosts, at a neighbour-list rebuild.
   void redistribute();
   std::vector<ParticleField> lagged_fields();
+  // The Verlet skin of this run from its initial flow's fastest particle
+  // speed |u| and signal speed sqrt(g h) + |u| (SchemeOptions::skin).
+  double list_skin(double fastest, double fastest_signal) const;
   double search_angle() const;
   // The pair geometry of the current positions (and the summation depth,
   // or for the continuity depth only the kernel sums), and the least-squares
@@ -188,6 +194,7 @@ private:
   Vec3 omega_;
   double radius_, gravity_;
   double H_ = 0, spacing_ = 0;
+  double skin_ = 0; // the run's Verlet skin (list_skin()), set by initialise()
   // Inputs of the viscosity switch, from the previous force evaluation, for
   // owned and ghost particles (ready once a first evaluation has set them).
   std::vector<double> switch_, velocity_gradient_;
@@ -197,6 +204,14 @@ private:
   Particles p_;
   NeighbourList list_;
   PairGeometry geometry_;
+  // The pairs at the remembered configuration reference_pairs_configuration_
+  // (update_pairs()), and whether they are the current ones (pairs()).
+  // Up to 1.4 kB per particle more (52 bytes a pair, complete), to save a
+  // pair pass and a fit per remap.
+  PairGeometry reference_pairs_;
+  std::uint64_t reference_pairs_configuration_ = 0;
+  bool use_reference_pairs_ = false;
+  const PairGeometry& pairs() const { return use_reference_pairs_ ? reference_pairs_ : geometry_; }
   PairForces forces_;
   std::vector<double> ax_, ay_, az_; // total tangent acceleration (no Coriolis)
   std::vector<double> volume_;       // advection-only cases: V_i

@@ -137,11 +137,17 @@ struct SchemeOptions {
   // rigid motions of one. Pairwise and central: it conserves angular momentum.
   double contact_radius = 0.0;
   double contact_strength = 1.0;
-  // Verlet skin as a fraction of the support. The results do not depend on
-  // it (the pairs inside the support are the same for any valid list); it
-  // trades list rebuilds against listed pairs: at N = 40962 (W6, one core)
-  // 0.3 ran 10 % faster than 0.15 (rebuilds every 4 steps instead of 2).
-  double skin = 0.3;
+  // Verlet skin as a fraction of the support: the largest a run uses
+  // (Simulation::list_skin() chooses the run's). The results do not depend
+  // on it (the pairs inside the support are the same for any valid list); it
+  // trades list rebuilds (a search and a migration, 1.5-2 plain steps each)
+  // against listed pairs, which every step's pair pass tests. Every remap
+  // puts the particles back on the reference set and restores that set's
+  // list without a search (NeighbourList's 'remember'), so with remapping a
+  // list need only last remap_every steps, and a run takes the skin that
+  // lets it for its initial flow, at most this. 1.0 is what W6 needs (0.8
+  // still rebuilt once a cycle).
+  double skin = 1.0;
 };
 
 // The default scheme until the least-squares, continuity and remapping

@@ -275,6 +275,7 @@ void add_parallel_figures(const Simulation& sim, const RunSummary& summary, form
     a.number_lists[std::string("rank_") + names[k]] = per_rank; // one value per rank
   }
   a.numbers["neighbour_list_rebuilds"] = static_cast<double>(sim.rebuilds());
+  a.numbers["verlet_skin"] = sim.skin();
   a.numbers["remaps"] = static_cast<double>(sim.remaps());
   a.numbers["remap_largest_mass_correction"] = sim.largest_remap_mass_correction();
   a.numbers["gradient_fit_fallbacks_rank0"] = static_cast<double>(sim.gradient_fit_fallbacks());
