@@ -57,7 +57,7 @@ std::vector<SettingOption> make_options() {
   // conversion to the member's integer type is defined.
   // particles: 642 is the smallest icosahedral set on which every case's
   // kernel support has neighbours; above 1e9 no machine holds the set (about
-  // 2 kB per particle, memory_estimate.hpp checks the actual machine).
+  // 5 kB per particle, memory_estimate.hpp checks the actual machine).
   auto particles = number_option("particles", "particles",
                                  "Number of particles (642 to 1e9; 10*4^k+2 gives icosahedral sets)",
                                  {642.0, 1e9, false, false, true},
@@ -123,9 +123,11 @@ std::vector<SettingOption> make_options() {
                               {0.0, 100.0}, [](auto& s) -> auto& { return s.simulation.scheme.contact_strength; }));
   all.push_back(number_option("cfl", "cfl", "Courant number on (sqrt(g h) + |u|) and H", {0.0, 2.0, true, false},
                               [](auto& s) -> auto& { return s.simulation.cfl; }));
-  all.push_back(number_option("skin", "skin", "Verlet skin, fraction of the kernel support, in [0, 1]: the largest; a remapping run takes "
-                              "less when its initial flow keeps a list for a remap cycle with less (at least the "
-                              "smaller of 0.3 and this; the run file's verlet_skin is the one used)", {0.0, 1.0},
+  all.push_back(number_option("skin", "skin",
+                              "Verlet skin, fraction of the kernel support, in [0, 1]: the largest a run uses; a "
+                              "remapping run takes less if its initial flow needs less for a list to last one remap "
+                              "cycle, but at least the smaller of 0.3 and this (the run file's verlet_skin)",
+                              {0.0, 1.0},
                               [](auto& s) -> auto& { return s.simulation.scheme.skin; }));
   all.push_back(number_option("diagnostics-every", "diagnostics_every", "Steps between diagnostics (1 to 1e9)",
                               {1.0, 1e9, false, false, true},
