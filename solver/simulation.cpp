@@ -10,8 +10,23 @@
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 namespace sphsw {
+
+namespace {
+// The largest |u| and sqrt(g h) + |u| over particles i < n, with
+// speed_and_depth(i) = {|u_i|, h_i}: list_skin()'s inputs.
+template <class F> std::pair<double, double> fastest_speeds(std::size_t n, double gravity, F&& speed_and_depth) {
+  double fastest = 0, fastest_signal = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [speed, depth] = speed_and_depth(i);
+    fastest = std::max(fastest, speed);
+    fastest_signal = std::max(fastest_signal, std::sqrt(gravity * std::max(depth, 0.0)) + speed);
+  }
+  return {fastest, fastest_signal};
+}
+} // namespace
 
 Simulation::Simulation(const Case& c, SimulationSettings s)
     : case_(c), settings_(s), terms_(c.terms()), omega_(c.rotation_vector()),
@@ -54,13 +69,12 @@ InitialisationReport Simulation::initialise() {
     p_.set_position(i, radius_ * points[i]);
   }
   order_by_cell(points);
-  double fastest = 0, fastest_signal = 0; // |u| and sqrt(g h) + |u| of the initial state, all particles
-  for (std::size_t i = 0; terms_.momentum && i < n; ++i) {
+  // The initial state's speeds at every particle (the velocities are set
+  // after distribute(), which needs the skin).
+  const auto [fastest, fastest_signal] = fastest_speeds(terms_.momentum ? n : 0, gravity_, [&](std::size_t i) {
     const Vec3 X = p_.position(i);
-    const double speed = case_.velocity(X).norm();
-    fastest = std::max(fastest, speed);
-    fastest_signal = std::max(fastest_signal, std::sqrt(gravity_ * std::max(case_.depth(X), 0.0)) + speed);
-  }
+    return std::pair{case_.velocity(X).norm(), case_.depth(X)};
+  });
   skin_ = list_skin(fastest, fastest_signal);
   lap(report.seconds.points);
   if (!terms_.momentum) {
@@ -135,12 +149,8 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
   std::vector<Vec3> points(n);
   for (std::size_t i = 0; i < n; ++i) points[i] = p_.position(i) / radius_;
   report.point_quality = point_set_quality(points);
-  double fastest = 0, fastest_signal = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double speed = p_.velocity(i).norm();
-    fastest = std::max(fastest, speed);
-    fastest_signal = std::max(fastest_signal, std::sqrt(gravity_ * std::max(p_.h[i], 0.0)) + speed);
-  }
+  const auto [fastest, fastest_signal] =
+      fastest_speeds(n, gravity_, [&](std::size_t i) { return std::pair{p_.velocity(i).norm(), p_.h[i]}; });
   skin_ = list_skin(fastest, fastest_signal); // the results do not depend on it: a restart may differ
   if (!terms_.momentum) {
     if (state.volume.size() != n) throw std::invalid_argument("restart: the snapshot has no particle volumes");
