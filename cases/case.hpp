@@ -78,6 +78,15 @@ public:
   // terms().forcing is set.
   virtual Vec3 momentum_forcing(double /*t*/, const Vec3& /*X*/) const { return Vec3::Zero(); }
   virtual double depth_forcing(double /*t*/, const Vec3& /*X*/) const { return 0.0; }
+  // Both sources at one (t, X), the same numbers as the two calls above. The
+  // solver asks for both at every particle once a step; a case whose two
+  // share their costly parts overrides it (W4: its low and jet were 18 % of
+  // a W4 run at N = 40962 when each source evaluated them apart).
+  struct Forcing {
+    Vec3 momentum = Vec3::Zero();
+    double depth = 0.0;
+  };
+  virtual Forcing forcing(double t, const Vec3& X) const { return {momentum_forcing(t, X), depth_forcing(t, X)}; }
 
   // Exact solution, where one is known.
   virtual bool has_exact_solution() const { return false; }

@@ -85,29 +85,26 @@ public:
     return jet_zeta + (L.G2 * (1 - L.C * L.C) - 2 * L.C * L.G1) / a2;
   }
 
-  Vec3 momentum_forcing(double t, const Vec3& X) const override {
+  Vec3 momentum_forcing(double t, const Vec3& X) const override { return forcing(t, X).momentum; }
+  double depth_forcing(double t, const Vec3& X) const override { return forcing(t, X).depth; }
+
+  // Both sources of one low and jet evaluation (their exp and pow are most
+  // of the cost).
+  Forcing forcing(double t, const Vec3& X) const override {
     const Vec3 n = X.normalized();
     const double a = earth::radius, W = earth::rotation_rate, s = n.z();
     const Low L = low(t, n);
     const Jet J = jet(n);
     const Vec3 nxe = n.cross(L.e);
     const Vec3 U = J.B * z_.cross(n) + (L.G1 / a) * nxe;
+    const Vec3 grad_gh = grad_geopotential(n, L, J);
     const Vec3 dU_dt = (L.G2 * n.dot(L.e_dot) / a) * nxe + (L.G1 / a) * n.cross(L.e_dot);
     const Vec3 dU_along_U = (J.B1 * U.z() / a) * z_.cross(n) + (J.B / a) * z_.cross(U) +
                             (L.G2 * U.dot(L.e) / (a * a)) * nxe + (L.G1 / (a * a)) * U.cross(L.e);
     const Vec3 acceleration = dU_dt + dU_along_U;
     const Vec3 tangent_acceleration = acceleration - acceleration.dot(n) * n;
-    return tangent_acceleration + 2 * W * s * n.cross(U) + grad_geopotential(n, L, J);
-  }
-
-  double depth_forcing(double t, const Vec3& X) const override {
-    const Vec3 n = X.normalized();
-    const double a = earth::radius, W = earth::rotation_rate, s = n.z();
-    const Low L = low(t, n);
-    const Jet J = jet(n);
-    const Vec3 U = J.B * z_.cross(n) + (L.G1 / a) * n.cross(L.e);
     const double dgh_dt = 2 * W * s * L.G1 * n.dot(L.e_dot);
-    return (dgh_dt + U.dot(grad_geopotential(n, L, J))) / earth::gravity;
+    return {tangent_acceleration + 2 * W * s * n.cross(U) + grad_gh, (dgh_dt + U.dot(grad_gh)) / earth::gravity};
   }
 
 private:

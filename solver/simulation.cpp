@@ -369,8 +369,9 @@ void Simulation::carry_depth(double dt, double t, bool source_first) {
   // Dh/Dt = -h div_s u + S. The source changes the column's fluid, not its
   // area V_i = m_i / h_i (only the divergence does): m_i follows h_i by the
   // source's factor, so V_i is that of the unforced update.
+  const SourcesAtParticles& sources = sources_at(t);
   for (std::size_t i = 0; i < p_.owned; ++i) {
-    const double source = dt * case_.depth_forcing(t, p_.position(i));
+    const double source = dt * sources.s[i];
     double h = p_.h[i];
     if (!source_first) h *= std::exp(-divergence_[i] * dt);
     const double forced = h + source;
@@ -504,13 +505,35 @@ void Simulation::evaluate_forces(bool want_vorticity, double t) {
     // The momentum source at the positions and time of this evaluation: the
     // kicks around a step then take it at (x^n, t^n) and (x^(n+1), t^(n+1)),
     // the velocity-Verlet form of a time-dependent force (second order).
+    const SourcesAtParticles& sources = sources_at(t);
     for (std::size_t i = 0; i < p_.owned; ++i) {
-      const Vec3 F = case_.momentum_forcing(t, p_.position(i));
-      ax_[i] += F.x();
-      ay_[i] += F.y();
-      az_[i] += F.z();
+      ax_[i] += sources.fx[i];
+      ay_[i] += sources.fy[i];
+      az_[i] += sources.fz[i];
     }
   }
+}
+
+const Simulation::SourcesAtParticles& Simulation::sources_at(double t) {
+  SourcesAtParticles& c = sources_;
+  const std::size_t n = p_.owned;
+  auto same = [n](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == n && std::equal(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n), a.begin());
+  };
+  if (c.t == t && same(c.x, p_.x) && same(c.y, p_.y) && same(c.z, p_.z)) return c;
+  c.t = t;
+  c.x.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(n));
+  c.y.assign(p_.y.begin(), p_.y.begin() + static_cast<std::ptrdiff_t>(n));
+  c.z.assign(p_.z.begin(), p_.z.begin() + static_cast<std::ptrdiff_t>(n));
+  for (auto* a : {&c.fx, &c.fy, &c.fz, &c.s}) a->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Case::Forcing f = case_.forcing(t, p_.position(i));
+    c.fx[i] = f.momentum.x();
+    c.fy[i] = f.momentum.y();
+    c.fz[i] = f.momentum.z();
+    c.s[i] = f.depth;
+  }
+  return c;
 }
 
 void Simulation::kick(double dt) {

@@ -179,6 +179,17 @@ private:
   // see step().
   void carry_depth(double dt, double t, bool source_first);
   void remap(bool want_vorticity);
+  // A forced case's sources F and S at the owned particles at time t
+  // (Case::forcing()). A step wants them at (x^(n+1), t^(n+1)) three times:
+  // the depth's second half, the momentum source and the next step's first
+  // half (step()); they are evaluated once for a time and the positions
+  // they were taken at, and again when either differs (a remap, a restart).
+  struct SourcesAtParticles {
+    double t = 0;
+    std::vector<double> x, y, z;         // the positions they belong to
+    std::vector<double> fx, fy, fz, s;   // F [m/s^2] and S [m/s]
+  };
+  const SourcesAtParticles& sources_at(double t);
   // The disorder measures of the current pairs into d (collective).
   void measure_disorder_now(DiagnosticRecord& d) const;
   // Sorts the (replicated) particles by neighbour-grid cell, so that
@@ -216,6 +227,7 @@ private:
   std::vector<double> ax_, ay_, az_; // total tangent acceleration (no Coriolis)
   std::vector<double> volume_;       // advection-only cases: V_i
   std::vector<double> summed_depth_, divergence_; // continuity depth: scratch
+  SourcesAtParticles sources_;                    // forced cases: sources_at()
   ReferenceSet reference_;           // when remapping or carrying the depth
   // The decomposition of the reference set and this rank's ids in it, from
   // the first remap on (the continuity depth's remaps are parallel).
