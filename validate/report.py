@@ -14,8 +14,10 @@ redraws a report from its metrics.json.
 from __future__ import annotations
 
 import base64
+import concurrent.futures
 import json
 import math
+import multiprocessing
 import os
 import shutil
 import sys
@@ -45,6 +47,34 @@ def _save(fig, path: Path) -> str:
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path.name
+
+
+class _InlinePool:
+    """A pool of one: each job runs when submitted (a single available core)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def submit(self, f, *args):
+        future = concurrent.futures.Future()
+        try:
+            future.set_result(f(*args))
+        except BaseException as e:  # re-raised by result(), as from a worker
+            future.set_exception(e)
+        return future
+
+
+def _figure_pool():
+    """Worker processes for the figures, one per available core. Forked: they
+    inherit the imported matplotlib and the Agg backend, no figure is open."""
+    workers = len(os.sched_getaffinity(0))
+    if workers < 2:
+        return _InlinePool()
+    return concurrent.futures.ProcessPoolExecutor(
+        max_workers=workers, mp_context=multiprocessing.get_context("fork"))
 
 
 def headline_runs(runs: list[dict]) -> dict[str, dict]:
@@ -708,9 +738,25 @@ def write(report_dir: Path, m: dict, base: Path | None = None) -> list[str]:
     runs = complete_rows(m["runs"])                       # paths as written (relative)
     resolved = complete_rows(metrics_paths.resolve({**m, "runs": runs}, base)["runs"])
     heads = headline_runs(resolved)
+    from . import report_diagnostics
+    # The figures are independent and each is drawn by matplotlib alone (11 s
+    # of the standard tier's report, one core, 19 figures): drawn in worker
+    # processes, the largest first, while this one waits.
+    with _figure_pool() as pool:
+        disorder_job = pool.submit(report_diagnostics.disorder, resolved, report_dir)
+        map_jobs = {case: pool.submit(map_figure, r, report_dir) for case, r in heads.items()}
+        convergence_job = pool.submit(convergence_figure, m["convergence"], report_dir)
+        wave_job = pool.submit(report_diagnostics.wave, resolved, report_dir)
+        speed_job = pool.submit(speed_figure, speed_points(resolved), report_dir)
+        conservation_job = pool.submit(conservation_figure, heads, report_dir)
+        disorder_figs, remaps, disorder_notes = disorder_job.result()
+        wave_fig, waves, wave_notes = wave_job.result()
+        figs = {"convergence": convergence_job.result(), "speed": speed_job.result(),
+                "conservation": conservation_job.result()}
+        map_files = {case: job.result() for case, job in map_jobs.items()}
     maps, report_notes = {}, []
     for case, r in heads.items():
-        f = map_figure(r, report_dir)
+        f = map_files[case]
         if f is None:
             old = base / f"map_{case}.png"
             missing = [x for x in (r["run_file"], r["reference"]) if not x or not Path(x).exists()]
@@ -726,13 +772,7 @@ def write(report_dir: Path, m: dict, base: Path | None = None) -> list[str]:
                 report_notes.append(f"no map of {case}: {where}")
         if f:
             maps[case] = f
-    from . import report_diagnostics
-    disorder_figs, remaps, disorder_notes = report_diagnostics.disorder(resolved, report_dir)
-    wave_fig, waves, wave_notes = report_diagnostics.wave(resolved, report_dir)
     disorder_notes += wave_notes
-    figs = {"convergence": convergence_figure(m["convergence"], report_dir),
-            "speed": speed_figure(speed_points(resolved), report_dir),
-            "conservation": conservation_figure(heads, report_dir)}
     # The verdict as metrics.json has it (verdict.py; worked out there for a
     # metrics.json written before it was recorded).
     result = m.get("overall") or verdict.overall(m["cases"], runs)

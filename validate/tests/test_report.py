@@ -150,6 +150,25 @@ def test_a_moved_copy_keeps_its_maps_or_says_it_cannot(folder, tmp_path):
     assert (folder / "map_W3.png").is_file()
 
 
+def test_figures_drawn_in_workers_are_those_drawn_inline(folder, tmp_path, monkeypatch):
+    """The figures are drawn in worker processes when there are cores for them
+    (report._figure_pool); on one core, in this process: the same files, byte
+    for byte (Agg draws the same pixels in either), and the same pages."""
+    m = json.loads((folder / "metrics.json").read_text())
+    pooled, inline = tmp_path / "pooled", tmp_path / "inline"
+    monkeypatch.setattr(report.os, "sched_getaffinity", lambda pid: {0, 1})
+    assert not isinstance(report._figure_pool(), report._InlinePool)
+    report.write(pooled, m, base=folder)
+    monkeypatch.setattr(report.os, "sched_getaffinity", lambda pid: {0})
+    assert isinstance(report._figure_pool(), report._InlinePool)
+    report.write(inline, m, base=folder)
+    names = sorted(f.name for f in pooled.iterdir())
+    assert names == sorted(f.name for f in inline.iterdir())
+    assert sum(n.endswith(".png") for n in names) >= 3, names
+    for n in names:
+        assert (pooled / n).read_bytes() == (inline / n).read_bytes(), n
+
+
 def test_headline_is_the_run_the_verdict_judged():
     """W3 in issue 14: the headline showed another run's l2 beside the verdict's reason."""
     rows = [{"case": "W3", "method": "sph", "n": 40962, "days": 5.0, "l2_h": 5.9e-3,
