@@ -85,12 +85,38 @@ bool NeighbourList::at_build_positions(const Particles& p) const {
   return p.x == x0_ && p.y == y0_ && p.z == z0_;
 }
 
-bool NeighbourList::needs_rebuild(const Particles& p) const {
+void NeighbourList::build_within(const NeighbourList& wider, const Particles& p, double support, double skin,
+                                 double radius) {
+  const double inv_a = 1.0 / radius;
+  const double reach = 2.0 * std::sin(0.5 * support / radius) + skin * support / radius;
+  const double reach2 = reach * reach;
+  start.assign(p.owned + 1, 0);
+  index.clear();
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
+    for (std::size_t k = wider.start[i]; k < wider.start[i + 1]; ++k) {
+      const std::uint32_t j = wider.index[k];
+      const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
+      if (dx * dx + dy * dy + dz * dz <= reach2) index.push_back(j);
+    }
+    start[i + 1] = index.size();
+  }
+  configuration_ = 0;
+  x0_.assign(p.x.begin(), p.x.end());
+  y0_.assign(p.y.begin(), p.y.end());
+  z0_.assign(p.z.begin(), p.z.end());
+  allowed_ = 0.5 * skin * support;
+  radius_ = radius;
+}
+
+bool NeighbourList::needs_rebuild(const Particles& p) const { return moved_beyond(p, allowed_); }
+
+bool NeighbourList::moved_beyond(const Particles& p, double distance) const {
   if (x0_.size() != p.size()) return true;
   // Chord length bounds the arc from below, and the arc/chord ratio is 1 to
   // 1e-4 at these displacements; compare squared chords against the allowance
   // with that ratio folded in.
-  const double limit = allowed_ * allowed_ * (1 - 1e-3);
+  const double limit = distance * distance * (1 - 1e-3);
   // Owned particles only: each rank answers for its own (ghosts are another
   // rank's owned particles), and the ranks decide together.
   for (std::size_t i = 0; i < p.owned; ++i) {

@@ -23,8 +23,21 @@ public:
   // search is done once per run instead of once per remap.
   void build(const Particles& p, double support, double skin, double radius, bool remember = false);
 
+  // The pairs of 'wider' (a list of the same particles, built with a larger
+  // skin) within the chord 2 sin(support / 2a) + skin support / a of each
+  // other at p's positions, in wider's order: a subsequence of its lists, so
+  // a pair pass over this list finds the same pairs in the same order. This
+  // list then holds every pair within the support until a particle has
+  // moved half the skin (needs_rebuild()), by the triangle inequality of
+  // chords, provided wider held every pair within this reach at p's
+  // positions: a caller's condition (Simulation::refresh_near_list()).
+  void build_within(const NeighbourList& wider, const Particles& p, double support, double skin, double radius);
+
   // Whether the particles moved far enough since build() to invalidate it.
   bool needs_rebuild(const Particles& p) const;
+  // Whether an owned particle moved more than 'distance' [m] since build()
+  // (with needs_rebuild()'s margin: a little less counts).
+  bool moved_beyond(const Particles& p, double distance) const;
 
   // Nonzero when the last build() was a remembering one: the same number
   // for every build at one remembered configuration (restored or first

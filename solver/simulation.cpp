@@ -219,6 +219,28 @@ double Simulation::list_skin(double fastest, double fastest_signal) const {
 
 double Simulation::search_angle() const { return kernel_->support() * (1 + skin_) / radius_; }
 
+namespace {
+// The near list's skin. Its pass tests (1 + 0.3)^2 = 1.7 listed pairs per
+// pair in the support instead of 4 at list_'s skin of 1.0, and it lasts
+// about 4-9 steps (what list_ lasted at this skin before the skin per run).
+constexpr double near_skin = 0.3;
+} // namespace
+
+void Simulation::refresh_near_list() {
+  // Called just after list_'s build. list_ holds every pair whose chord
+  // was within 2 sin((1 + skin_) S / 2a) at its build (the search's test); a
+  // pair within near_'s reach at a later rebuild was within that then if no
+  // particle has moved more than half the difference since (the triangle
+  // inequality of chords): step() checks it. None for a skin_ that leaves
+  // no difference (runs without remaps: 0.3).
+  const double support = kernel_->support();
+  const double reach = 2.0 * std::sin(0.5 * support / radius_) + near_skin * support / radius_;
+  const double wider = 2.0 * std::sin(0.5 * support * (1 + skin_) / radius_);
+  near_slack_ = 0.5 * radius_ * (wider - reach);
+  use_near_ = near_slack_ > 0;
+  if (use_near_) near_.build_within(list_, p_, support, near_skin, radius_);
+}
+
 std::vector<ParticleField> Simulation::lagged_fields() {
   std::vector<ParticleField> fields;
   if (!lagged_ready_) return fields;
@@ -242,6 +264,7 @@ void Simulation::distribute(const std::vector<ParticleField>& replicated_fields)
   exchange_->build_ghosts(p_, replicated_fields, *decomposition_, search_angle(), radius_);
   // Remembered: every remap distributes the same reference set again.
   list_.build(p_, kernel_->support(), skin_, radius_, true);
+  refresh_near_list();
 }
 
 void Simulation::redistribute() {
@@ -259,6 +282,7 @@ void Simulation::redistribute() {
   exchange_->migrate(p_, carried, *decomposition_, radius_);
   exchange_->build_ghosts(p_, carried, *decomposition_, search_angle(), radius_);
   list_.build(p_, kernel_->support(), skin_, radius_);
+  refresh_near_list();
 }
 
 ParticleSnapshot Simulation::snapshot(int root) const {
@@ -347,9 +371,9 @@ void Simulation::update_pairs(bool want_vorticity) {
   if (weights_only) {
     // What pair_forces() then reads (its least-squares loop) and the fit
     // needs: the pairs and W_ij, no depth sum, c_ij or q_ij.
-    pair_weights(p_, list_, *kernel_, radius_, g);
+    pair_weights(p_, pair_list(), *kernel_, radius_, g);
   } else {
-    summation_depth(p_, list_, *kernel_, radius_, g, continuity ? summed_depth_ : p_.h);
+    summation_depth(p_, pair_list(), *kernel_, radius_, g, continuity ? summed_depth_ : p_.h);
   }
   if (settings_.scheme.gradient == PressureGradient::least_squares) {
     // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error
@@ -461,6 +485,7 @@ void Simulation::remap(bool want_vorticity) {
     exchange_->migrate(p_, {}, *decomposition_, radius_);
     exchange_->build_ghosts(p_, {}, *decomposition_, search_angle(), radius_);
     list_.build(p_, kernel_->support(), skin_, radius_, true);
+    refresh_near_list();
   }
   remap_mass_correction_ = std::max(remap_mass_correction_, std::abs(1.0 - outcome.mass_scale));
   evaluate_initial_forces(want_vorticity);
@@ -608,9 +633,11 @@ void Simulation::step(double dt, bool want_vorticity) {
   drift(dt);
   // One rank's particles moving too far invalidates every rank's lists (the
   // ghosts are its particles): rebuild together.
-  int rebuild = list_.needs_rebuild(p_) ? 1 : 0;
-  MPI_Allreduce(MPI_IN_PLACE, &rebuild, 1, MPI_INT, MPI_LOR, settings_.communicator);
-  if (rebuild) {
+  // The near list likewise, and whether list_ can still give a new one.
+  int run_out[3] = {list_.needs_rebuild(p_) ? 1 : 0, use_near_ && near_.needs_rebuild(p_) ? 1 : 0,
+                    use_near_ && list_.moved_beyond(p_, near_slack_) ? 1 : 0};
+  MPI_Allreduce(MPI_IN_PLACE, run_out, 3, MPI_INT, MPI_LOR, settings_.communicator);
+  if (run_out[0]) {
     redistribute();
   } else {
     // Positions and velocities (m is constant, h is summed next), and the
@@ -618,6 +645,11 @@ void Simulation::step(double dt, bool want_vorticity) {
     std::vector<ParticleField> fields = {{&p_.x, 1}, {&p_.y, 1}, {&p_.z, 1}, {&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}};
     for (const auto& f : lagged_fields()) fields.push_back(f);
     exchange_->update_ghosts(fields);
+    // Without a new near list, list_ serves the passes until its rebuild.
+    if (run_out[1]) {
+      use_near_ = !run_out[2];
+      if (use_near_) near_.build_within(list_, p_, kernel_->support(), near_skin, radius_);
+    }
   }
   update_pairs(want_vorticity);
   if (continuity) carry_depth(0.5 * dt, t_next, true);

@@ -159,6 +159,9 @@ private:
   // speed |u| and signal speed sqrt(g h) + |u| (SchemeOptions::skin).
   double list_skin(double fastest, double fastest_signal) const;
   double search_angle() const;
+  // A fresh near list from list_, just built (none if skin_ is too small
+  // for one).
+  void refresh_near_list();
   // The pair geometry of the current positions (and the summation depth,
   // or for the continuity depth only the kernel sums), and the least-squares
   // gradient weights when the scheme uses them. The default scheme's steps
@@ -214,6 +217,14 @@ private:
   std::unique_ptr<SphericalKernel> kernel_;
   Particles p_;
   NeighbourList list_;
+  // The pair passes' list (pair_list()): list_'s pairs within the support
+  // plus a skin of near_skin, rebuilt from list_ without a search when it
+  // runs out; list_ lasts a remap cycle (its skin up to 1.0), and the pass
+  // over its 4 listed pairs per pair in the support was a fifth of a W6 run.
+  NeighbourList near_;
+  bool use_near_ = false;
+  double near_slack_ = 0; // how far [m] a particle may move after list_'s build for near_ to be built from it
+  const NeighbourList& pair_list() const { return use_near_ ? near_ : list_; }
   PairGeometry geometry_;
   // The pairs at the remembered configuration reference_pairs_configuration_
   // (update_pairs()), and whether they are the current ones (pairs()).

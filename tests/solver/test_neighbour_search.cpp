@@ -1,6 +1,9 @@
 // The neighbour grid against brute force, where lon-lat grids go wrong:
-// uniform random sets, clusters at both poles, and sets across the 0/360 seam.
+// uniform random sets, clusters at both poles, and sets across the 0/360 seam;
+// the near list of a wider Verlet list.
 #include "solver/neighbour_grid.hpp"
+#include "solver/neighbour_list.hpp"
+#include "solver/particles.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>
@@ -92,4 +95,61 @@ TEST(NeighbourSearch, QueriesLargerThanTheCellSizeStayExact) {
   std::size_t found = 0;
   grid.for_each_within(Vec3(0, 0, 1), std::numbers::pi, [&](std::size_t) { ++found; });
   EXPECT_EQ(found, points.size()); // a cap of radius pi is the whole sphere
+}
+
+// The near list (NeighbourList::build_within()): the pairs of a wider list
+// within a smaller skin, in the wider list's order, and still every pair
+// within the support after each particle has moved up to half that skin,
+// on a coarse set, where chord and arc differ most (a support of 0.25 rad).
+TEST(NeighbourLists, NearListKeepsEveryPairWithinTheSupportWhileValid) {
+  std::mt19937_64 rng(7);
+  const double a = 6.371e6, support = 0.25 * a, wide_skin = 1.0, near_skin = 0.3;
+  const auto points = uniform_set(900, rng);
+  Particles p;
+  p.resize(points.size());
+  p.owned = points.size();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    p.id[i] = static_cast<std::int64_t>(i);
+    p.set_position(i, a * points[i]);
+  }
+  NeighbourList wide, near;
+  wide.build(p, support, wide_skin, a);
+  near.build_within(wide, p, support, near_skin, a);
+  // A subsequence of the wide list, particle by particle.
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    std::size_t k = wide.start[i];
+    for (std::size_t t = near.start[i]; t < near.start[i + 1]; ++t) {
+      while (k < wide.start[i + 1] && wide.index[k] != near.index[t]) ++k;
+      ASSERT_LT(k, wide.start[i + 1]) << "particle " << i << ": not in the wide list's order";
+      ++k;
+    }
+  }
+  EXPECT_LT(near.pairs(), wide.pairs() * 3 / 4); // (1.3 / 2)^2 of the area, about
+  // Every particle moved by just under half the near skin, in a random
+  // direction: the near list stays valid and holds every pair in the support.
+  std::normal_distribution<double> g;
+  const double step = 0.5 * near_skin * support * 0.999;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const Vec3 x = p.position(i);
+    Vec3 d(g(rng), g(rng), g(rng));
+    d -= d.dot(x / a) * (x / a);
+    Vec3 moved = a * (x + step * d.normalized()).normalized();
+    while ((moved - x).norm() >= step) moved = a * (x + 0.9 * (moved - x)).normalized();
+    p.set_position(i, moved);
+  }
+  ASSERT_FALSE(near.needs_rebuild(p));
+  ASSERT_TRUE(near.moved_beyond(p, 0.25 * near_skin * support)); // the displacements are not trivial
+  const double chord_support = 2 * std::sin(0.5 * support / a);
+  std::size_t in_support = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const std::vector<std::uint32_t> listed(near.index.begin() + static_cast<std::ptrdiff_t>(near.start[i]),
+                                            near.index.begin() + static_cast<std::ptrdiff_t>(near.start[i + 1]));
+    for (std::size_t j = 0; j < p.owned; ++j) {
+      if (j == i || (p.position(i) - p.position(j)).norm() / a >= chord_support) continue;
+      ++in_support;
+      EXPECT_NE(std::find(listed.begin(), listed.end(), static_cast<std::uint32_t>(j)), listed.end())
+          << "pair " << i << ", " << j << " in the support but not in the near list";
+    }
+  }
+  EXPECT_GT(in_support, 10 * p.owned);
 }
