@@ -215,9 +215,13 @@ def test_signal_leaves_nothing(sphsw, good_run, tmp_path, sig):
     out = tmp_path / "out.nc"
     shutil.copy(good_run, out)
     before = out.read_bytes()
-    proc = subprocess.Popen([sphsw, "run", "--case", "W2", "--particles", "642", "--days", "20", "-q",
+    # 2000 days: about two minutes at N = 642 on 2026's code, so the signal
+    # comes mid-run (20 days ended within the 1.5 s once the step got
+    # faster, and the test then failed on a run that had finished).
+    proc = subprocess.Popen([sphsw, "run", "--case", "W2", "--particles", "642", "--days", "2000", "-q",
                              "--out", str(out)], stderr=subprocess.PIPE)
     time.sleep(1.5)
+    assert proc.poll() is None, "the run ended before the signal: not a mid-run signal"
     proc.send_signal(sig)
     proc.wait(timeout=60)
     assert proc.returncode == -sig

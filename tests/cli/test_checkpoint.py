@@ -17,9 +17,10 @@ from conftest import ROOT
 
 netCDF4 = pytest.importorskip("netCDF4")
 
-# 2562 particles to day 3: about 200 steps, a few seconds, so that kill -9
-# lands in the middle of the run.
-BASE = ["run", "--case", "W2", "--particles", "2562", "--days", "3", "--output-days", "1,2,3", "-q"]
+# 2562 particles to day 6: about 400 steps, about 2 s on 2026's code, so that
+# kill -9 (0.3 s after the first checkpoint) lands in the middle of the run
+# (day 3 had left about 0.4 s after it once the step got faster).
+BASE = ["run", "--case", "W2", "--particles", "2562", "--days", "6", "--output-days", "2,4,6", "-q"]
 
 
 def bitwise(a, b):
@@ -58,7 +59,7 @@ def test_kill9_then_resume_is_bitwise(sphsw, uninterrupted, tmp_path, every):
     with netCDF4.Dataset(checkpoint) as ds:
         assert ds.getncattr("completed") == 0
         day = float(ds["particles"]["time"][-1]) / 86400
-        assert 0 < day < 3
+        assert 0 < day < 6
     p = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert not checkpoint.exists(), "a finished run removes its checkpoint"
@@ -74,11 +75,11 @@ def test_resume_refuses_other_options(sphsw, good_run, tmp_path):
     out = tmp_path / "run.nc"
     cmd, checkpoint = killed_run(sphsw, out, "0.25")
     before = checkpoint.read_bytes()
-    other = [c if c != "3" else "4" for c in cmd]  # --days 4
+    other = [c if c != "6" else "7" for c in cmd]  # --days 7
     p = subprocess.run(other + ["--resume"], capture_output=True, text=True, timeout=300)
     assert p.returncode == 2, p.stderr
     lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and "was made with other options (days=3 there, days=4 here)" in lines[0], p.stderr
+    assert len(lines) == 1 and "was made with other options (days=6 there, days=7 here)" in lines[0], p.stderr
     assert checkpoint.read_bytes() == before and not out.exists()
     bad = tmp_path / "not_a_checkpoint.nc"
     shutil.copy(good_run, bad)
