@@ -211,9 +211,12 @@ double Simulation::list_skin(double fastest, double fastest_signal) const {
   // A step moves a particle at most |u| dt = cfl H |u| / max(sqrt(g h) + |u|)
   // (stable_time_step()), and a list allows skin * R / 2 = skin * H of
   // motion, so remap_every steps need skin >= remap_every cfl |u|_max /
-  // max(sqrt(g h) + |u|). Margin 1.5: flows speed up (W5 at N = 2562 needed
-  // 1.8 times its initial figure, W2, W3, GAL and W6 1.0-1.2).
-  const double needed = 1.5 * settings_.scheme.remap_every * settings_.cfl * fastest / fastest_signal;
+  // max(sqrt(g h) + |u|). Margin 2: flows speed up (W5 at N = 2562 needed
+  // 1.8 times its initial figure, W2, W3, GAL and W6 1.0-1.2; with 1.5 W5's
+  // lists ran out in 244 of 267 cycles at N = 10242). A wider list costs the
+  // passes nothing (they read the near list), only its searches and the
+  // near list's rebuilds: LSB and W4 within 1 % at N = 40962.
+  const double needed = 2.0 * settings_.scheme.remap_every * settings_.cfl * fastest / fastest_signal;
   return std::clamp(needed, usual, largest);
 }
 
