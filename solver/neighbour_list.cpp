@@ -88,7 +88,7 @@ bool NeighbourList::at_build_positions(const Particles& p) const {
 void NeighbourList::build_within(const NeighbourList& wider, const Particles& p, double support, double skin,
                                  double radius) {
   const double inv_a = 1.0 / radius;
-  const double reach = 2.0 * std::sin(0.5 * support / radius) + skin * support / radius;
+  const double reach = within_chord(support, skin, radius);
   const double reach2 = reach * reach;
   start.assign(p.owned + 1, 0);
   index.clear();

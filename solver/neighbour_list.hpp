@@ -7,6 +7,7 @@
 
 #include "solver/particles.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,11 @@ public:
   // chords, provided wider held every pair within this reach at p's
   // positions: a caller's condition (Simulation::refresh_near_list()).
   void build_within(const NeighbourList& wider, const Particles& p, double support, double skin, double radius);
+  // That reach, on the unit sphere: build_within()'s test, and what a caller
+  // compares with the wider list's search chord.
+  static double within_chord(double support, double skin, double radius) {
+    return 2.0 * std::sin(0.5 * support / radius) + skin * support / radius;
+  }
 
   // Whether the particles moved far enough since build() to invalidate it.
   bool needs_rebuild(const Particles& p) const;

@@ -237,7 +237,7 @@ void Simulation::refresh_near_list() {
   // inequality of chords): step() checks it. None for a skin_ that leaves
   // no difference (runs without remaps: 0.3).
   const double support = kernel_->support();
-  const double reach = 2.0 * std::sin(0.5 * support / radius_) + near_skin * support / radius_;
+  const double reach = NeighbourList::within_chord(support, near_skin, radius_);
   const double wider = 2.0 * std::sin(0.5 * support * (1 + skin_) / radius_);
   near_slack_ = 0.5 * radius_ * (wider - reach);
   use_near_ = near_slack_ > 0;

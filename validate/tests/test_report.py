@@ -157,10 +157,12 @@ def test_figures_drawn_in_workers_are_those_drawn_inline(folder, tmp_path, monke
     m = json.loads((folder / "metrics.json").read_text())
     pooled, inline = tmp_path / "pooled", tmp_path / "inline"
     monkeypatch.setattr(report.os, "sched_getaffinity", lambda pid: {0, 1})
-    assert not isinstance(report._figure_pool(), report._InlinePool)
+    with report._figure_pool() as pool:
+        assert not isinstance(pool, report._InlinePool)
     report.write(pooled, m, base=folder)
     monkeypatch.setattr(report.os, "sched_getaffinity", lambda pid: {0})
-    assert isinstance(report._figure_pool(), report._InlinePool)
+    with report._figure_pool() as pool:
+        assert isinstance(pool, report._InlinePool)
     report.write(inline, m, base=folder)
     names = sorted(f.name for f in pooled.iterdir())
     assert names == sorted(f.name for f in inline.iterdir())
