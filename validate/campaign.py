@@ -289,7 +289,7 @@ def add_parser(sub) -> None:
                                    "metrics.json/csv and reports/<campaign-id>/index.{md,html}.",
                        epilog="Exit status: 0 no case FAIL or ERROR (expected failures and "
                               "missing references do not count), 1 otherwise, 2 bad input.")
-    p.add_argument("--tier", required=True, help="smoke | standard | full (validate/tiers.toml)")
+    p.add_argument("--tier", required=True, help="smoke | standard | full | hard (validate/tiers.toml)")
     p.add_argument("--force", action="store_true", help="rerun runs already done")
     p.add_argument("--jobs", type=int, default=0, help="runs in parallel (default: the cores)")
     p.add_argument("--ranks", type=int, default=1,

@@ -45,7 +45,7 @@ class Run:
     folder: Path
     reference_kind: str = "analytic"
     catalog: dict = field(default_factory=dict)   # the case's catalog entry
-    # A tier's run group (hard_tier.py): its id, the solver options it adds
+    # A tier's run group (run_groups.py): its id, the solver options it adds
     # (e.g. --particle-set fibonacci, --jitter 0.2), and the campaign run
     # scored as its reference instead of a stored or analytic one.
     group: str | None = None

@@ -4,8 +4,11 @@
 Reconstructs the tracer of an advection-only run file (last output time,
 from its `particles` group) on the 1-degree grid two ways, with the run's
 Wendland C2 weights and support 2H:
-  shepard        sum_j w_j h_j / sum_j w_j  (what the solver writes; it
-                 reproduces the file's h to round-off, which checks the script)
+  shepard        sum_j w_j h_j / sum_j w_j  (what the solver wrote when
+                 this experiment was made, and writes with
+                 --output-reconstruction shepard: on such a file it
+                 reproduces the file's h to round-off, which checks the
+                 script; the default output is now twicing of quadratic MLS)
   quadratic MLS  weighted least-squares fit of 1, s, t, s^2, st, t^2 in the
                  tangent plane of each grid point (second-order consistent,
                  so no O(H^2) curvature bias)
@@ -13,7 +16,8 @@ and prints the normalised l1, l2, linf against the reference file.
 
     python3 docs/experiments/w1_reconstruction.py RUN.nc REFERENCE.nc
 
-Measured (W1 alpha = pi/2, N = 10242, default eta 1.5, day 12):
+Measured (issue 3, W1 alpha = pi/2, N = 10242, eta 1.5, then the default;
+W1's catalog now sets eta 1.0; day 12):
   shepard l2 = 3.365e-2, quadratic MLS l2 = 2.236e-3.
 """
 import sys, numpy as np, netCDF4
