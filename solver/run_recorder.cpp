@@ -104,7 +104,7 @@ void RunRecorder::write(const std::string& path, format::Attributes attributes, 
                         {"u", "m s-1", "Cartesian velocity, x component (not eastward)", &ParticleSnapshot::u},
                         {"v", "m s-1", "Cartesian velocity, y component (not northward)", &ParticleSnapshot::v},
                         {"w", "m s-1", "Cartesian velocity, z component", &ParticleSnapshot::w},
-                        {"h", "m", "summation depth", &ParticleSnapshot::h}, {"m", "m3", "fluid volume of the column (particle mass / density)", &ParticleSnapshot::m}};
+                        {"h", "m", "fluid depth", &ParticleSnapshot::h}, {"m", "m3", "fluid volume of the column (particle mass / density)", &ParticleSnapshot::m}};
     std::vector<int> ids;
     for (const auto& c : cols) ids.push_back(format::define_variable(gp, c.name, NC_DOUBLE, {dt, dn}, c.units, c.long_name));
 

@@ -27,7 +27,7 @@ using namespace sphsw;
 using namespace sphsw::spectral;
 
 struct RunOptions {
-  std::string case_id, out;
+  std::string case_id, out, variant;
   int truncation = 42;
   std::optional<double> days;
   double dt = 0;
@@ -80,6 +80,10 @@ int run(const RunOptions& o, int argc, char** argv) {
   CaseOptions case_options;
   case_options.alpha = o.alpha;
   if (o.perturbed) case_options.perturbed = true;
+  // A variant of other case parameters (W2's "u0 doubled") is named, as for
+  // sphsw run: the model starts from the case's fields, so it runs whatever
+  // parameters the catalog's variant sets.
+  if (!o.variant.empty()) case_options.variant = o.variant;
   const auto c = make_case(o.case_id, case_options);
   if (!c->catalog().spectral.supported)
     throw std::invalid_argument("case " + c->id() + " is not one the spectral model runs (its catalog file " +
@@ -182,6 +186,7 @@ int run(const RunOptions& o, int argc, char** argv) {
   auto& a = file.attributes;
   format::add_identity(a, {c->title(), c->source(), c->id(), c->parameters(), "spectral", "T" + std::to_string(o.truncation)});
   format::add_run_end(a, output_days.back(), model.steps_taken()); // the model integrates to its last output day
+  if (c->options().variant) a.text["variant"] = *c->options().variant;
   a.numbers["truncation"] = o.truncation;
   a.text["truncation_type"] = "triangular";
   a.text["transform_grid"] = "Gaussian " + std::to_string(model.grid().nlon) + " x " +
@@ -230,6 +235,8 @@ int main(int argc, char** argv) {
   r->add_option("--dt", o.dt, "time step [s], in (0, 86400] (default from T and the initial wind)");
   r->add_option("--alpha", o.alpha, "rotation angle [rad] (W2, LSB)");
   r->add_flag("--perturbed", o.perturbed, "perturbed variant (GAL), as sphsw run --perturbed");
+  r->add_option("--variant", o.variant,
+                "catalog variant by name (sphsw cases), as sphsw run --variant, e.g. 'u0 doubled' of W2");
   r->add_option("--hyperdiffusion", o.hyperdiffusion, "del^4 coefficient K4 [m^4/s]");
   r->add_option("--diffusion", o.diffusion, "del^2 coefficient nu [m^2/s]");
   r->add_flag("--no-dissipation", o.no_dissipation, "no dissipation at all");
