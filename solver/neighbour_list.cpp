@@ -30,7 +30,12 @@ void NeighbourList::build(const Particles& p, double support, double skin, doubl
       r.index = index;
     }
   }
-  configuration_ = remember ? configurations_ : 0;
+  record_build(p, support, skin, radius, remember ? configurations_ : 0);
+}
+
+void NeighbourList::record_build(const Particles& p, double support, double skin, double radius,
+                                 std::uint64_t configuration) {
+  configuration_ = configuration;
   x0_.assign(p.x.begin(), p.x.end());
   y0_.assign(p.y.begin(), p.y.end());
   z0_.assign(p.z.begin(), p.z.end());
@@ -101,12 +106,7 @@ void NeighbourList::build_within(const NeighbourList& wider, const Particles& p,
     }
     start[i + 1] = index.size();
   }
-  configuration_ = 0;
-  x0_.assign(p.x.begin(), p.x.end());
-  y0_.assign(p.y.begin(), p.y.end());
-  z0_.assign(p.z.begin(), p.z.end());
-  allowed_ = 0.5 * skin * support;
-  radius_ = radius;
+  record_build(p, support, skin, radius, 0);
 }
 
 bool NeighbourList::needs_rebuild(const Particles& p) const { return moved_beyond(p, allowed_); }

@@ -62,6 +62,9 @@ public:
 
 private:
   void search(const Particles& p, double support, double skin, double radius);
+  // What needs_rebuild(), moved_beyond() and at_build_positions() compare
+  // with, for build() and build_within() alike.
+  void record_build(const Particles& p, double support, double skin, double radius, std::uint64_t configuration);
 
   std::vector<double> x0_, y0_, z0_; // positions at build time
   double allowed_ = 0;               // half the skin [m]

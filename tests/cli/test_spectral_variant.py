@@ -4,12 +4,12 @@ do: the full tier schedules the spectral model for every variant of a case
 with a [spectral] table, and before --variant existed those runs stopped
 with a usage error."""
 import json
-import pathlib
 import subprocess
 
 import netCDF4
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+from conftest import ROOT
+
 DOUBLED_REFERENCE = ROOT / "reference" / "analytic" / "W2_alpha0_u0_doubled.nc"
 
 
