@@ -43,23 +43,14 @@ void MlsReconstruction::candidates(const Vec3& q, Neighbourhood& out) const {
   // distances, kernel values and tangent coordinates in loops over
   // contiguous arrays (no branch but the rare asin), then those with a
   // positive weight compacted, in the search's order.
-  std::vector<std::uint32_t>& candidate = candidate_;
-  std::vector<double>& ox = offset_x_;
-  std::vector<double>& oy = offset_y_;
-  std::vector<double>& oz = offset_z_;
-  candidate.clear();
-  ox.clear(), oy.clear(), oz.clear();
-  search_.for_each_chunk_within(q, kernel_.support() / radius_,
-                                [&](const std::uint32_t* j, const double* dx, const double* dy, const double* dz,
-                                    std::size_t n) {
-                                  candidate.insert(candidate.end(), j, j + n);
-                                  ox.insert(ox.end(), dx, dx + n);
-                                  oy.insert(oy.end(), dy, dy + n);
-                                  oz.insert(oz.end(), dz, dz + n);
-                                });
+  // candidate_ and the offsets are sized by their largest use (the search
+  // appends without clearing them); m says how many this query has.
+  const std::vector<std::uint32_t>& candidate = candidate_;
+  const std::vector<double>&ox = offset_x_, &oy = offset_y_, &oz = offset_z_;
+  const std::size_t m =
+      search_.append_within(q, kernel_.support() / radius_, candidate_, offset_x_, offset_y_, offset_z_, 0);
   const TangentFrame frame(q);
   const double inv_s = radius_ / smoothing_length_;
-  const std::size_t m = candidate.size();
   std::vector<double>& arc = arc_;
   arc.resize(m);
   for (auto* a : {&out.w, &out.xi, &out.eta}) a->resize(m);
@@ -78,7 +69,7 @@ void MlsReconstruction::candidates(const Vec3& q, Neighbourhood& out) const {
   // nearly always every weight is positive and nothing is compacted (that
   // loop, a store per array and candidate, was a fifth of the MLS cost).
   if (std::all_of(out.w.begin(), out.w.end(), [](double x) { return x > 0; })) {
-    out.index.assign(candidate.begin(), candidate.end());
+    out.index.assign(candidate.begin(), candidate.begin() + static_cast<std::ptrdiff_t>(m));
     return;
   }
   out.index.resize(m);
