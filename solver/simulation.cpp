@@ -241,7 +241,19 @@ void Simulation::refresh_near_list() {
   const double wider = 2.0 * std::sin(0.5 * support * (1 + skin_) / radius_);
   near_slack_ = 0.5 * radius_ * (wider - reach);
   use_near_ = near_slack_ > 0;
-  if (use_near_) near_.build_within(list_, p_, support, near_skin, radius_);
+  if (!use_near_) return;
+  // At list_'s remembered configuration (the reference set: the first list
+  // and every remap's), near_ is the one built there before.
+  const std::uint64_t configuration = list_.remembered_configuration();
+  if (configuration != 0 && configuration == reference_near_configuration_) {
+    near_ = reference_near_;
+    return;
+  }
+  near_.build_within(list_, p_, support, near_skin, radius_);
+  if (configuration != 0) {
+    reference_near_ = near_;
+    reference_near_configuration_ = configuration;
+  }
 }
 
 std::vector<ParticleField> Simulation::lagged_fields() {
@@ -478,14 +490,29 @@ void Simulation::remap(bool want_vorticity) {
       auto unit = [&](std::size_t k) -> Vec3 { return (radius_ * reference_.points[k]) / radius_; };
       for (std::size_t k = 0; k < n; ++k) ++count[reference_decomposition_->cells().cell_of(unit(k))];
       reference_decomposition_->balance(count);
-      for (std::size_t k = 0; k < n; ++k)
-        if (reference_decomposition_->owner_of(unit(k)) == exchange_->rank()) reference_owned_.push_back(k);
+      std::vector<std::size_t> curve;
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t cell = reference_decomposition_->cells().cell_of(unit(k));
+        if (reference_decomposition_->owner_of_cell(cell) != exchange_->rank()) continue;
+        reference_owned_.push_back(k);
+        curve.push_back(reference_decomposition_->curve_position(cell));
+      }
+      // migrate()'s order (the ids are k): computed once instead of that
+      // sort at every remap (4.5 ms at N = 40962).
+      std::vector<std::size_t> order(reference_owned_.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return curve[a] != curve[b] ? curve[a] < curve[b] : reference_owned_[a] < reference_owned_[b];
+      });
+      std::vector<std::size_t> sorted(order.size());
+      for (std::size_t t = 0; t < order.size(); ++t) sorted[t] = reference_owned_[order[t]];
+      reference_owned_ = std::move(sorted);
     }
+    // Each rank makes exactly the particles it owns, already in migrate()'s
+    // order: nothing to migrate.
     p_ = remap_to_reference_set(flow, reference_, reference_owned_, settings_.communicator, *kernel_, radius_, H_,
                                 skin_, method, flow_bottom, bottom_at(reference_owned_), outcome);
     decomposition_ = std::make_unique<DomainDecomposition>(*reference_decomposition_);
-    // Nothing moves; migrate() puts the owned particles in curve order.
-    exchange_->migrate(p_, {}, *decomposition_, radius_);
     exchange_->build_ghosts(p_, {}, *decomposition_, search_angle(), radius_);
     list_.build(p_, kernel_->support(), skin_, radius_, true);
     refresh_near_list();

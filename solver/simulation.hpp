@@ -225,6 +225,11 @@ private:
   bool use_near_ = false;
   double near_slack_ = 0; // how far [m] a particle may move after list_'s build for near_ to be built from it
   const NeighbourList& pair_list() const { return use_near_ ? near_ : list_; }
+  // near_ as built at list_'s remembered configuration reference_near_configuration_
+  // (refresh_near_list()): every remap returns there, and a copy costs a
+  // fifth of a build (about 0.2 kB per particle).
+  NeighbourList reference_near_;
+  std::uint64_t reference_near_configuration_ = 0;
   PairGeometry geometry_;
   // The pairs at the remembered configuration reference_pairs_configuration_
   // (update_pairs()), and whether they are the current ones (pairs()).
@@ -243,6 +248,8 @@ private:
   // The decomposition of the reference set and this rank's ids in it, from
   // the first remap on (the continuity depth's remaps are parallel).
   std::unique_ptr<DomainDecomposition> reference_decomposition_;
+  // In the order ParticleExchange::migrate() gives them (curve order of
+  // their cells, then id), so that the remapped particles need no migration.
   std::vector<std::size_t> reference_owned_;
   long remaps_ = 0;
   // Disorder measured just before the remap of step disorder_step_ (-1: none).
