@@ -352,6 +352,46 @@ void particle_disorder(const Particles& p, const PairGeometry& g, double w0, dou
   }
 }
 
+namespace {
+
+// The default scheme's force: -g sum_j g_ij (f_j - f_i) for f = h + hs, and
+// with 'Vorticity' the velocity gradient G(b, c) = sum_j g_ij,b (u_j - u_i)_c
+// beside it (the relative vorticity n . curl). Streams the weights and the
+// indices, none of the other pair geometry: pair_forces()'s general loop
+// reads it all, at about seven times the cost; the sums are its own, in the
+// same order, so the results are the same to the bit.
+template <bool Vorticity>
+void least_squares_forces(const Particles& p, const PairGeometry& g, double gravity, const double* bottom,
+                          double inv_a, PairForces& out) {
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const double hi = p.h[i], bi = bottom ? bottom[i] : 0.0;
+    double lx = 0, ly = 0, lz = 0;
+    double G[9] = {};
+    for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
+      const std::size_t j = g.index[k];
+      const double df = p.h[j] - hi + (bottom ? bottom[j] - bi : 0.0);
+      lx += g.gx[k] * df;
+      ly += g.gy[k] * df;
+      lz += g.gz[k] * df;
+      if constexpr (Vorticity) {
+        const double gb[3] = {g.gx[k], g.gy[k], g.gz[k]};
+        const double du[3] = {p.u[j] - p.u[i], p.v[j] - p.v[i], p.w[j] - p.w[i]};
+        for (int b = 0; b < 3; ++b)
+          for (int c = 0; c < 3; ++c) G[3 * b + c] += gb[b] * du[c];
+      }
+    }
+    const Eigen::Vector3d n(p.x[i] * inv_a, p.y[i] * inv_a, p.z[i] * inv_a);
+    Eigen::Vector3d a = -gravity * Eigen::Vector3d(lx, ly, lz);
+    a -= a.dot(n) * n; // tangent to round-off
+    out.ax[i] = a.x();
+    out.ay[i] = a.y();
+    out.az[i] = a.z();
+    if constexpr (Vorticity) out.zeta[i] = n.x() * (G[5] - G[7]) + n.y() * (G[6] - G[2]) + n.z() * (G[1] - G[3]);
+  }
+}
+
+} // namespace
+
 void pair_forces(const Particles& p, const PairGeometry& g,
                  const ForceSettings& s, double radius, PairForces& out) {
   out.ax.assign(p.owned, 0.0);
@@ -378,28 +418,11 @@ void pair_forces(const Particles& p, const PairGeometry& g,
   const double cos_contact = std::cos(s.contact_radius / radius);
   // -g m_j Phi'(r) t_ij with Phi' = -3 C (1 - r/r_c)^2 / (r_c H^2).
   const double contact_scale = 3.0 * s.contact_strength / (s.contact_radius * H * H);
-  if (least_squares && !need_gradient && !viscous && !contact) {
-    // The default scheme's steps between outputs: -g sum_j g_ij (f_j - f_i)
-    // alone. Streams the weights and the indices, none of the other pair
-    // geometry (the general loop below reads it all; the sums are the same,
-    // in the same order).
-    for (std::size_t i = 0; i < p.owned; ++i) {
-      const double hi = p.h[i], bi = bottom ? bottom[i] : 0.0;
-      double lx = 0, ly = 0, lz = 0;
-      for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
-        const std::size_t j = g.index[k];
-        const double df = p.h[j] - hi + (bottom ? bottom[j] - bi : 0.0);
-        lx += g.gx[k] * df;
-        ly += g.gy[k] * df;
-        lz += g.gz[k] * df;
-      }
-      const Eigen::Vector3d n(p.x[i] * inv_a, p.y[i] * inv_a, p.z[i] * inv_a);
-      Eigen::Vector3d a = -s.gravity * Eigen::Vector3d(lx, ly, lz);
-      a -= a.dot(n) * n; // tangent to round-off
-      out.ax[i] = a.x();
-      out.ay[i] = a.y();
-      out.az[i] = a.z();
-    }
+  if (least_squares && !balsara && !reconstruct && !viscous && !contact) {
+    // The default scheme: the loop of least_squares_forces(), compiled
+    // without the velocity gradient for the steps that do not want it.
+    if (s.want_vorticity) least_squares_forces<true>(p, g, s.gravity, bottom, inv_a, out);
+    else least_squares_forces<false>(p, g, s.gravity, bottom, inv_a, out);
     return;
   }
   if (!g.complete()) throw std::logic_error("pair_forces: the pair geometry has no c_ij, q_ij (complete_pair_geometry)");
