@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace sphsw {
 
@@ -124,6 +125,17 @@ bool NeighbourList::moved_beyond(const Particles& p, double distance) const {
     if (dx * dx + dy * dy + dz * dz > limit) return true;
   }
   return false;
+}
+
+double NeighbourList::largest_move(const Particles& p) const {
+  if (x0_.size() != p.size()) throw std::logic_error("NeighbourList::largest_move: the particles are not the list's");
+  double largest2 = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    largest2 = d2 > largest2 ? d2 : largest2;
+  }
+  return std::sqrt(largest2);
 }
 
 } // namespace sphsw

@@ -38,12 +38,27 @@ public:
   static double within_chord(double support, double skin, double radius) {
     return 2.0 * std::sin(0.5 * support / radius) + skin * support / radius;
   }
+  // The widest skin a near list built from a list of skin 'wide_skin' may
+  // have once the particles have moved up to 'moved' [m] since the list's
+  // build (negative: none). The list holds every pair whose chord was
+  // within wider = 2 sin((1 + wide_skin) S / 2a) at its build (the search's
+  // test); each pair within within_chord(S, s, a) now was within that plus
+  // 2 moved / a then (the triangle inequality of chords), so the list has
+  // them all if that is <= wider. The near list then serves while no
+  // particle moves more than s S / 2 (needs_rebuild()). 0.1 % of margin on
+  // the motion, as moved_beyond() has.
+  static double near_skin_within(double support, double wide_skin, double radius, double moved) {
+    const double wider = 2.0 * std::sin(0.5 * support * (1 + wide_skin) / radius);
+    return (wider - within_chord(support, 0.0, radius) - 2.0 * 1.001 * moved / radius) * radius / support;
+  }
 
   // Whether the particles moved far enough since build() to invalidate it.
   bool needs_rebuild(const Particles& p) const;
   // Whether an owned particle moved more than 'distance' [m] since build()
   // (with needs_rebuild()'s margin: a little less counts).
   bool moved_beyond(const Particles& p, double distance) const;
+  // The largest chord [m] an owned particle moved since build().
+  double largest_move(const Particles& p) const;
 
   // Nonzero when the last build() was a remembering one: the same number
   // for every build at one remembered configuration (restored or first

@@ -227,20 +227,23 @@ namespace {
 // pair in the support instead of 4 at list_'s skin of 1.0, and it lasts
 // about 4-9 steps (what list_ lasted at this skin before the skin per run).
 constexpr double near_skin = 0.3;
+// The narrowest near list worth building late in list_'s life: a build costs
+// about 0.85 of a pass over list_, and a skin of 0.15 lasts two or three
+// steps at a W6 run's motion (0.05 H a step), each pass then testing 1.3
+// listed pairs per pair in the support instead of list_'s 4.
+constexpr double shortest_near_skin = 0.15;
 } // namespace
 
+double Simulation::near_skin_after(double moved) const {
+  return std::min(near_skin, NeighbourList::near_skin_within(kernel_->support(), skin_, radius_, moved));
+}
+
 void Simulation::refresh_near_list() {
-  // Called just after list_'s build. list_ holds every pair whose chord
-  // was within 2 sin((1 + skin_) S / 2a) at its build (the search's test); a
-  // pair within near_'s reach at a later rebuild was within that then if no
-  // particle has moved more than half the difference since (the triangle
-  // inequality of chords): step() checks it. None for a skin_ that leaves
-  // no difference (runs without remaps: 0.3).
+  // Called just after list_'s build: a near list of near_skin if list_'s
+  // skin leaves room for one (none for runs without remaps, whose lists
+  // have a skin of 0.3 themselves).
   const double support = kernel_->support();
-  const double reach = NeighbourList::within_chord(support, near_skin, radius_);
-  const double wider = 2.0 * std::sin(0.5 * support * (1 + skin_) / radius_);
-  near_slack_ = 0.5 * radius_ * (wider - reach);
-  use_near_ = near_slack_ > 0;
+  use_near_ = NeighbourList::near_skin_within(support, skin_, radius_, 0.0) > near_skin;
   if (!use_near_) return;
   // At list_'s remembered configuration (the reference set: the first list
   // and every remap's), near_ is the one built there before.
@@ -663,10 +666,9 @@ void Simulation::step(double dt, bool want_vorticity) {
   drift(dt);
   // One rank's particles moving too far invalidates every rank's lists (the
   // ghosts are its particles): rebuild together.
-  // The near list likewise, and whether list_ can still give a new one.
-  int run_out[3] = {list_.needs_rebuild(p_) ? 1 : 0, use_near_ && near_.needs_rebuild(p_) ? 1 : 0,
-                    use_near_ && list_.moved_beyond(p_, near_slack_) ? 1 : 0};
-  MPI_Allreduce(MPI_IN_PLACE, run_out, 3, MPI_INT, MPI_LOR, settings_.communicator);
+  // The near list likewise.
+  int run_out[2] = {list_.needs_rebuild(p_) ? 1 : 0, use_near_ && near_.needs_rebuild(p_) ? 1 : 0};
+  MPI_Allreduce(MPI_IN_PLACE, run_out, 2, MPI_INT, MPI_LOR, settings_.communicator);
   if (run_out[0]) {
     redistribute();
   } else {
@@ -675,10 +677,16 @@ void Simulation::step(double dt, bool want_vorticity) {
     std::vector<ParticleField> fields = {{&p_.x, 1}, {&p_.y, 1}, {&p_.z, 1}, {&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}};
     for (const auto& f : lagged_fields()) fields.push_back(f);
     exchange_->update_ghosts(fields);
-    // Without a new near list, list_ serves the passes until its rebuild.
+    // A new near list, as wide as list_ can still give (all ranks the same
+    // skin); without one list_ serves the passes until its rebuild. Which
+    // list serves changes no result: each gives the passes the same pairs
+    // in the same order.
     if (run_out[1]) {
-      use_near_ = !run_out[2];
-      if (use_near_) near_.build_within(list_, p_, kernel_->support(), near_skin, radius_);
+      double moved = list_.largest_move(p_);
+      MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
+      const double skin = near_skin_after(moved);
+      use_near_ = skin >= shortest_near_skin;
+      if (use_near_) near_.build_within(list_, p_, kernel_->support(), skin, radius_);
     }
   }
   update_pairs(want_vorticity);

@@ -223,7 +223,9 @@ private:
   // over its 4 listed pairs per pair in the support was a fifth of a W6 run.
   NeighbourList near_;
   bool use_near_ = false;
-  double near_slack_ = 0; // how far [m] a particle may move after list_'s build for near_ to be built from it
+  // The largest near skin list_ can still give a near list of, when its
+  // particles have moved up to 'moved' [m] since its build.
+  double near_skin_after(double moved) const;
   const NeighbourList& pair_list() const { return use_near_ ? near_ : list_; }
   // near_ as built at list_'s remembered configuration reference_near_configuration_
   // (refresh_near_list()): every remap returns there, and a copy costs a

@@ -97,6 +97,40 @@ TEST(NeighbourSearch, QueriesLargerThanTheCellSizeStayExact) {
   EXPECT_EQ(found, points.size()); // a cap of radius pi is the whole sphere
 }
 
+namespace {
+// Every particle moved by just under 'step' [m] (chord), tangentially in a
+// random direction.
+void move_all(Particles& p, double step, double a, std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const Vec3 x = p.position(i);
+    Vec3 d(g(rng), g(rng), g(rng));
+    d -= d.dot(x / a) * (x / a);
+    Vec3 moved = a * (x + step * d.normalized()).normalized();
+    while ((moved - x).norm() >= step) moved = a * (x + 0.9 * (moved - x)).normalized();
+    p.set_position(i, moved);
+  }
+}
+
+// Counts the pairs within the support (brute force) and fails for each
+// that 'list' lacks.
+std::size_t expect_every_pair_within(const NeighbourList& list, const Particles& p, double support, double a) {
+  const double chord_support = 2 * std::sin(0.5 * support / a);
+  std::size_t in_support = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const std::vector<std::uint32_t> listed(list.index.begin() + static_cast<std::ptrdiff_t>(list.start[i]),
+                                            list.index.begin() + static_cast<std::ptrdiff_t>(list.start[i + 1]));
+    for (std::size_t j = 0; j < p.owned; ++j) {
+      if (j == i || (p.position(i) - p.position(j)).norm() / a >= chord_support) continue;
+      ++in_support;
+      EXPECT_NE(std::find(listed.begin(), listed.end(), static_cast<std::uint32_t>(j)), listed.end())
+          << "pair " << i << ", " << j << " in the support but not in the near list";
+    }
+  }
+  return in_support;
+}
+} // namespace
+
 // The near list (NeighbourList::build_within()): the pairs of a wider list
 // within a smaller skin, in the wider list's order, and still every pair
 // within the support after each particle has moved up to half that skin,
@@ -127,29 +161,42 @@ TEST(NeighbourLists, NearListKeepsEveryPairWithinTheSupportWhileValid) {
   EXPECT_LT(near.pairs(), wide.pairs() * 3 / 4); // (1.3 / 2)^2 of the area, about
   // Every particle moved by just under half the near skin, in a random
   // direction: the near list stays valid and holds every pair in the support.
-  std::normal_distribution<double> g;
-  const double step = 0.5 * near_skin * support * 0.999;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const Vec3 x = p.position(i);
-    Vec3 d(g(rng), g(rng), g(rng));
-    d -= d.dot(x / a) * (x / a);
-    Vec3 moved = a * (x + step * d.normalized()).normalized();
-    while ((moved - x).norm() >= step) moved = a * (x + 0.9 * (moved - x)).normalized();
-    p.set_position(i, moved);
-  }
+  move_all(p, 0.5 * near_skin * support * 0.999, a, rng);
   ASSERT_FALSE(near.needs_rebuild(p));
   ASSERT_TRUE(near.moved_beyond(p, 0.25 * near_skin * support)); // the displacements are not trivial
-  const double chord_support = 2 * std::sin(0.5 * support / a);
-  std::size_t in_support = 0;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const std::vector<std::uint32_t> listed(near.index.begin() + static_cast<std::ptrdiff_t>(near.start[i]),
-                                            near.index.begin() + static_cast<std::ptrdiff_t>(near.start[i + 1]));
-    for (std::size_t j = 0; j < p.owned; ++j) {
-      if (j == i || (p.position(i) - p.position(j)).norm() / a >= chord_support) continue;
-      ++in_support;
-      EXPECT_NE(std::find(listed.begin(), listed.end(), static_cast<std::uint32_t>(j)), listed.end())
-          << "pair " << i << ", " << j << " in the support but not in the near list";
-    }
+  EXPECT_GT(expect_every_pair_within(near, p, support, a), 10 * p.owned);
+}
+
+// A near list built late in the wide list's life (the particles have moved
+// 0.4 S since its build, too far for a near skin of 0.3) with the skin
+// near_skin_within() allows: every pair within the support while it is
+// valid, the second motion just under half that skin.
+TEST(NeighbourLists, LateNearListKeepsEveryPairWithinTheSupportWhileValid) {
+  std::mt19937_64 rng(11);
+  const double a = 6.371e6, support = 0.25 * a, wide_skin = 1.0;
+  const auto points = uniform_set(900, rng);
+  Particles p;
+  p.resize(points.size());
+  p.owned = points.size();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    p.id[i] = static_cast<std::int64_t>(i);
+    p.set_position(i, a * points[i]);
   }
-  EXPECT_GT(in_support, 10 * p.owned);
+  NeighbourList wide, near;
+  wide.build(p, support, wide_skin, a);
+  // Unmoved, nearly the wide skin: short of it as the chord is concave in
+  // the angle, (2 sin(0.25) - 2 sin(0.125)) / 0.25 = 0.982 at this support.
+  EXPECT_NEAR(NeighbourList::near_skin_within(support, wide_skin, a, 0.0), 0.982, 0.001);
+  move_all(p, 0.4 * support * 0.999, a, rng);
+  ASSERT_FALSE(wide.needs_rebuild(p));
+  const double moved = wide.largest_move(p);
+  ASSERT_GT(moved, 0.35 * support); // the largest of 900 random motions
+  const double skin = NeighbourList::near_skin_within(support, wide_skin, a, moved);
+  ASSERT_LT(skin, 0.3);
+  ASSERT_GT(skin, 0.15);
+  near.build_within(wide, p, support, skin, a);
+  move_all(p, 0.5 * skin * support * 0.999, a, rng);
+  ASSERT_FALSE(near.needs_rebuild(p));
+  ASSERT_TRUE(near.moved_beyond(p, 0.25 * skin * support));
+  EXPECT_GT(expect_every_pair_within(near, p, support, a), 10 * p.owned);
 }
