@@ -285,9 +285,20 @@ void ParticleExchange::gather(const Particles& p, const std::vector<ParticleFiel
   gathered.assign(fields.size(), {});
   if (rank_ != root) return;
   const std::size_t n = all.size() / static_cast<std::size_t>(width);
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[a * width] < all[b * width]; });
+  // In id order. The ids of a whole set are 0..n-1 (every remap gathers
+  // one): each record then goes straight to its place; otherwise (or should
+  // an id repeat) a sort.
+  std::vector<std::size_t> order(n, n);
+  bool placed = true;
+  for (std::size_t k = 0; k < n && placed; ++k) {
+    const double id = all[k * width];
+    placed = id >= 0 && id < static_cast<double>(n) && order[static_cast<std::size_t>(id)] == n;
+    if (placed) order[static_cast<std::size_t>(id)] = k;
+  }
+  if (!placed) {
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[a * width] < all[b * width]; });
+  }
   ids.resize(n);
   for (std::size_t f = 0; f < fields.size(); ++f) gathered[f].resize(n * fields[f].width);
   for (std::size_t k = 0; k < n; ++k) {
