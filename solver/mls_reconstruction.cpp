@@ -85,72 +85,16 @@ void MlsReconstruction::candidates(const Vec3& q, Neighbourhood& out) const {
   out.index.resize(n);
 }
 
-void MlsReconstruction::fall_back(Neighbourhood& h, std::vector<double>& weight) const {
-  for (int order = degree_ - 1; order >= 1; --order) {
-    const bool solved = with_polynomial_fit<true>(order, workspace_, [&](auto fit) {
-      if (!fit.fit(h.index.size(), h.xi.data(), h.eta.data(), h.w.data())) return false;
-      fit.sample_weights(fit.constant_term(), weight.data());
-      return true;
-    });
-    if (solved) return;
-  }
-  // No degree is determined: Shepard weights.
-  double total = 0;
-  for (double x : h.w) total += x;
-  for (std::size_t k = 0; k < h.index.size(); ++k) weight[k] = h.w[k] / total;
-}
-
-namespace {
-// Eight queries' fits at once (polynomial_fit_batch.hpp): the neighbourhoods'
-// samples transposed into lanes, the fit, the constant term's weights.
-template <int Degree>
-void constant_weights(const MlsReconstruction::Neighbourhood* h, int lanes, std::vector<double>* weight, bool* ok,
-                      LaneArray& xi, LaneArray& eta, LaneArray& w) {
-  std::size_t samples = 0;
-  for (int l = 0; l < lanes; ++l) samples = std::max(samples, h[l].index.size());
-  xi.resize(samples);
-  eta.resize(samples);
-  w.resize(samples);
-  for (int l = 0; l < lane_count; ++l) {
-    const std::size_t n = l < lanes ? h[l].index.size() : 0;
-    for (std::size_t k = 0; k < n; ++k) xi[k][l] = h[l].xi[k], eta[k][l] = h[l].eta[k], w[k][l] = h[l].w[k];
-    for (std::size_t k = n; k < samples; ++k) xi[k][l] = eta[k][l] = w[k][l] = 0.0;
-  }
-  PolynomialFitBatch<Degree, true> fit;
-  fit.fit(static_cast<int>(samples), xi.data(), eta.data(), w.data(), ok, fit.constant_term(), fit.constant_term());
-  for (int l = 0; l < lanes; ++l) {
-    // Fewer samples than terms: singular however the pivots round.
-    ok[l] = ok[l] && h[l].index.size() >= static_cast<std::size_t>(fit.terms);
-    weight[l].resize(h[l].index.size());
-  }
-  for (std::size_t k = 0; k < samples; ++k) {
-    Lanes out, unused;
-    fit.sample_weights(xi[k], eta[k], w[k], out, unused);
-    for (int l = 0; l < lanes; ++l)
-      if (ok[l] && k < h[l].index.size()) weight[l][k] = out[l];
-  }
-}
-} // namespace
-
 void MlsReconstruction::weights_at(const std::vector<Vec3>& queries, const WeightsVisitor& visit) const {
   with_instruction_set(instruction_set_in_use(), [&] {
     Neighbourhood h[lane_count];
     std::vector<double> weight[lane_count];
-    LaneArray xi, eta, w;
+    MlsScratch scratch;
     for (std::size_t first = 0; first < queries.size(); first += lane_count) {
       const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, queries.size() - first));
       for (int l = 0; l < lanes; ++l) candidates(queries[first + static_cast<std::size_t>(l)], h[l]);
-      bool ok[lane_count];
-      if (degree_ == 1) constant_weights<1>(h, lanes, weight, ok, xi, eta, w);
-      if (degree_ == 2) constant_weights<2>(h, lanes, weight, ok, xi, eta, w);
-      if (degree_ == 3) constant_weights<3>(h, lanes, weight, ok, xi, eta, w);
-      for (int l = 0; l < lanes; ++l) {
-        if (!h[l].index.empty() && !ok[l]) {
-          ++fallbacks_;
-          fall_back(h[l], weight[l]);
-        }
-        visit(first + static_cast<std::size_t>(l), h[l].index, weight[l]);
-      }
+      fallbacks_ += mls_constant_weights(degree_, h, lanes, weight, scratch);
+      for (int l = 0; l < lanes; ++l) visit(first + static_cast<std::size_t>(l), h[l].index, weight[l]);
     }
   });
 }

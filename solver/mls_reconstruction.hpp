@@ -15,6 +15,7 @@
 
 #include "solver/kernel.hpp"
 #include "solver/local_polynomial_fit.hpp"
+#include "solver/mls_constant_weights.hpp"
 #include "solver/neighbour_grid.hpp"
 #include "solver/particles.hpp"
 
@@ -46,10 +47,7 @@ public:
 
   // A query's particles with positive weight W(r_qj), in the search's order,
   // and their tangent-plane coordinates in units of H.
-  struct Neighbourhood {
-    std::vector<std::uint32_t> index;
-    std::vector<double> w, xi, eta;
-  };
+  using Neighbourhood = MlsNeighbourhood;
 
   // Tukey's twicing of fields known at the particles: each f_j becomes
   // 2 f_j - (S f)_j, S this fit evaluated at the particles themselves. The
@@ -78,13 +76,9 @@ private:
   // Per-query storage, kept so that a query allocates nothing (the output
   // grid and every remap make one query per point).
   void candidates(const Vec3& unit_query, Neighbourhood& out) const;
-  // A query whose fit of the requested degree is not determined: the next
-  // lower degrees, then Shepard weights.
-  void fall_back(Neighbourhood& h, std::vector<double>& weight) const;
 
   mutable std::vector<double> arc_, offset_x_, offset_y_, offset_z_;
   mutable std::vector<std::uint32_t> candidate_;
-  mutable FitWorkspace workspace_;
 };
 
 } // namespace sphsw

@@ -3,6 +3,7 @@
 #include "solver/geometry.hpp"
 #include "solver/polynomial_fit_batch.hpp"
 #include "solver/local_polynomial_fit.hpp"
+#include "solver/mls_constant_weights.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -325,6 +326,55 @@ void surface_divergence(const Particles& p, const PairGeometry& g, std::vector<d
     }
     divergence[i] = sum;
   }
+}
+
+std::size_t twice_at_particles(const Particles& p, const PairGeometry& g, double self_weight, double radius,
+                               double smoothing_length, int degree,
+                               const std::vector<const std::vector<double>*>& fields,
+                               std::vector<std::vector<double>>& twiced) {
+  twiced.assign(fields.size(), std::vector<double>(p.owned));
+  const double inv_s = radius / smoothing_length;
+  std::size_t fallbacks = 0;
+  with_instruction_set(instruction_set_in_use(), [&] {
+    MlsNeighbourhood h[lane_count];
+    std::vector<double> weight[lane_count];
+    MlsScratch scratch;
+    for (std::size_t first = 0; first < p.owned; first += lane_count) {
+      const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, p.owned - first));
+      for (int l = 0; l < lanes; ++l) {
+        // The query and the unit vectors as MlsReconstruction has them
+        // (position / a), its tangent coordinates (offsets from the query).
+        const std::size_t i = first + static_cast<std::size_t>(l);
+        const Vec3 q = p.position(i) / radius;
+        const TangentFrame frame(q);
+        MlsNeighbourhood& n = h[l];
+        n.index.assign(1, static_cast<std::uint32_t>(i));
+        n.w.assign(1, self_weight);
+        n.xi.assign(1, 0.0);
+        n.eta.assign(1, 0.0);
+        for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
+          if (!(g.w[k] > 0)) continue;
+          const std::uint32_t j = g.index[k];
+          const Vec3 d = p.position(j) / radius - q;
+          n.index.push_back(j);
+          n.w.push_back(g.w[k]);
+          n.xi.push_back((d.x() * frame.e1.x() + d.y() * frame.e1.y() + d.z() * frame.e1.z()) * inv_s);
+          n.eta.push_back((d.x() * frame.e2.x() + d.y() * frame.e2.y() + d.z() * frame.e2.z()) * inv_s);
+        }
+      }
+      fallbacks += mls_constant_weights(degree, h, lanes, weight, scratch);
+      for (int l = 0; l < lanes; ++l) {
+        const std::size_t i = first + static_cast<std::size_t>(l);
+        for (std::size_t f = 0; f < fields.size(); ++f) {
+          const std::vector<double>& values = *fields[f];
+          double fitted = 0;
+          for (std::size_t t = 0; t < h[l].index.size(); ++t) fitted += weight[l][t] * values[h[l].index[t]];
+          twiced[f][i] = 2 * values[i] - fitted;
+        }
+      }
+    }
+  });
+  return fallbacks;
 }
 
 void particle_disorder(const Particles& p, const PairGeometry& g, double w0, double H, double radius,

@@ -79,6 +79,20 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
 // curvature term u . n vanishes).
 void surface_divergence(const Particles& p, const PairGeometry& geometry, std::vector<double>& divergence);
 
+// Tukey's twicing (MlsReconstruction::twice()) at the owned particles, from
+// the pair geometry instead of a search: each field f (values at every
+// particle, ghosts included) gives twiced[f][i] = 2 f_i - (S f)_i for owned
+// i, S the MLS fit of degree 'degree' with its constant at i's position over
+// i itself and its pairs, weights W_ij (self_weight = W(0) for i). The same
+// fit as twice()'s, its samples in another order (i first, then the pairs
+// in id order) and W_ij from the pair pass's chords: round-off apart. The
+// fits run eight particles at a time on the instruction set in use. Returns
+// how many fell back below 'degree'.
+std::size_t twice_at_particles(const Particles& p, const PairGeometry& geometry, double self_weight, double radius,
+                               double smoothing_length, int degree,
+                               const std::vector<const std::vector<double>*>& fields,
+                               std::vector<std::vector<double>>& twiced);
+
 // Measures of the particle arrangement at each owned particle, from the
 // pairs of 'geometry' and volumes V_j = m_j / h_j: the kernel-sum deviation
 // sum_j V_j W_ij - 1 (self included) and H |sum_j V_j grad_i W_ij|, both

@@ -87,6 +87,8 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
                                  const std::vector<double>& wanted_bottom, RemapOutcome& outcome) {
   const std::size_t n = reference.points.size(), mine = wanted.size();
   const bool topography = !flow_bottom.empty();
+  if (!wanted_bottom.empty() && wanted_bottom.size() != mine)
+    throw std::logic_error("remap: the reference particles' hs do not match them");
   std::vector<Vec3> unit(flow.owned);
   for (std::size_t j = 0; j < flow.owned; ++j) unit[j] = flow.position(j) / radius;
   const MlsReconstruction mls(unit, kernel, radius, smoothing_length, method.degree);
@@ -123,7 +125,7 @@ Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& refe
     }
     fresh.id[q] = static_cast<std::int64_t>(k);
     fresh.set_position(q, radius * reference.points[k]);
-    fresh.h[q] = h - (topography ? wanted_bottom[q] : 0.0);
+    fresh.h[q] = h - (wanted_bottom.empty() ? 0.0 : wanted_bottom[q]);
     fresh.set_velocity(q, tangent_part(U, reference.points[k]));
   });
   outcome.fallbacks = mls.fallbacks();

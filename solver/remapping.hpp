@@ -72,7 +72,10 @@ struct RemapMethod {
 // With topography, 'flow_bottom' (flow order) and 'reference_bottom' (id
 // order) hold hs: the free surface h + hs is reconstructed, not h, because
 // it is the smooth field (W5's h has the cone's kinks), and a lake at rest
-// stays at rest.
+// stays at rest. A caller that has the surface already (twiced at the
+// particles: Simulation::remap, twice_at_particles()) passes it as flow.h,
+// 'flow_bottom' empty, 'reference_bottom' still hs at the new particles,
+// and a method without twicing.
 Particles remap_to_reference_set(const Particles& flow, const ReferenceSet& reference,
                                  const SphericalKernel& kernel, double radius, double smoothing_length,
                                  double skin, const RemapMethod& method, const std::vector<double>& flow_bottom,

@@ -438,7 +438,25 @@ void Simulation::remap(bool want_vorticity) {
   // Every particle of the flow on every rank, in id order (each new value
   // reads the flow within its MLS support, two supports with twicing): the
   // new state then does not depend on the decomposition.
-  const auto fields = particle_fields(p_);
+  auto fields = particle_fields(p_);
+  // Twicing at the particles from this step's pairs (within the support
+  // already: no search), each rank its own; the flow then carries the
+  // twiced free surface h + hs in place of h, and the twiced velocity.
+  const bool twicing = settings_.scheme.remap_interpolation == RemapInterpolation::twicing;
+  std::vector<std::vector<double>> twiced;
+  std::size_t twicing_fallbacks = 0;
+  if (twicing) {
+    exchange_->update_ghosts({{&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}}); // the second half kick's
+    std::vector<double> surface(p_.h);
+    if (terms_.topography)
+      for (std::size_t j = 0; j < p_.size(); ++j) surface[j] += bottom_[j];
+    twicing_fallbacks = twice_at_particles(p_, pairs(), kernel_->value(0.0), radius_, H_,
+                                           settings_.scheme.remap_degree, {&surface, &p_.u, &p_.v, &p_.w}, twiced);
+    fields[3].values = &twiced[1];
+    fields[4].values = &twiced[2];
+    fields[5].values = &twiced[3];
+    fields[7].values = &twiced[0];
+  }
   std::vector<std::int64_t> ids;
   std::vector<std::vector<double>> g;
   exchange_->gather(p_, fields, 0, ids, g);
@@ -457,12 +475,12 @@ void Simulation::remap(bool want_vorticity) {
   std::vector<double>* into[] = {&flow.x, &flow.y, &flow.z, &flow.u, &flow.v, &flow.w, &flow.m, &flow.h};
   for (std::size_t k = 0; k < fields.size(); ++k) *into[k] = std::move(g[k]);
   std::vector<double> flow_bottom;
-  if (terms_.topography)
+  if (terms_.topography && !twicing)
     for (std::size_t j = 0; j < n; ++j) flow_bottom.push_back(case_.topography(flow.position(j)));
   RemapOutcome outcome;
   RemapMethod method;
   method.degree = settings_.scheme.remap_degree;
-  method.twicing = settings_.scheme.remap_interpolation == RemapInterpolation::twicing;
+  method.twicing = false; // done above
   method.summation = settings_.scheme.depth == DepthEquation::summation;
   auto bottom_at = [&](const std::vector<std::size_t>& ids_wanted) {
     std::vector<double> b;
@@ -520,6 +538,7 @@ void Simulation::remap(bool want_vorticity) {
     list_.build(p_, kernel_->support(), skin_, radius_, true);
     refresh_near_list();
   }
+  outcome.fallbacks += twicing_fallbacks;
   remap_mass_correction_ = std::max(remap_mass_correction_, std::abs(1.0 - outcome.mass_scale));
   evaluate_initial_forces(want_vorticity);
 }

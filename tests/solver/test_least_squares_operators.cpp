@@ -182,6 +182,42 @@ TEST(MlsReconstruction, ThirdOrderAtArbitraryPoints) {
   EXPECT_GT(order(e[0], e[1]), 2.7) << e[0] << " " << e[1];
 }
 
+// The remap's twicing from the pair geometry (twice_at_particles()) is the
+// MLS reconstruction's (MlsReconstruction::twice(), by its grid search) to
+// round-off: the same fit over the same particles, summed in another order
+// and with W_ij from the pair pass's chords. On a disordered set, where the
+// fit's smoothing S f - f is not small, so that a wrong fit could not pass.
+TEST(Remapping, TwicingFromThePairsIsTheSearchedOne) {
+  auto u = [](const Vec3& n) -> Vec3 { return Vec3(0, 0, 1).cross(n) * 30.0; };
+  const OperatorSetup s = make_setup(2562, 0.3, u);
+  std::vector<double> f(s.p.h), v(s.p.v);
+  std::vector<std::vector<double>> twiced;
+  const std::size_t fallbacks =
+      twice_at_particles(s.p, s.geometry, s.kernel->value(0.0), a, s.H, 2, {&f, &v}, twiced);
+  EXPECT_EQ(fallbacks, 0u);
+  std::vector<Vec3> unit(s.p.owned);
+  for (std::size_t j = 0; j < s.p.owned; ++j) unit[j] = s.p.position(j) / a;
+  const MlsReconstruction mls(unit, *s.kernel, a, s.H, 2);
+  std::vector<double> searched_f(f), searched_v(v);
+  mls.twice({&searched_f, &searched_v});
+  double f_scale = 0, v_scale = 0, f_moved = 0, f_difference = 0, v_difference = 0;
+  for (std::size_t i = 0; i < s.p.owned; ++i) {
+    f_scale = std::max(f_scale, std::abs(f[i]));
+    v_scale = std::max(v_scale, std::abs(v[i]));
+    f_moved = std::max(f_moved, std::abs(searched_f[i] - f[i]));
+    f_difference = std::max(f_difference, std::abs(twiced[0][i] - searched_f[i]));
+    v_difference = std::max(v_difference, std::abs(twiced[1][i] - searched_v[i]));
+  }
+  std::printf("twicing: smoothing %.2e, pairs against search %.2e (f), %.2e (v), relative to the field\n",
+              f_moved / f_scale, f_difference / f_scale, v_difference / v_scale);
+  // The smoothing is a few 1e-4 of the field here; the two agree to about
+  // 1e-15 of it (round-off of ~28-term sums of weights near 1): 1e-12 is far
+  // from both.
+  EXPECT_GT(f_moved, 1e-6 * f_scale);
+  EXPECT_LT(f_difference, 1e-12 * f_scale);
+  EXPECT_LT(v_difference, 1e-12 * v_scale);
+}
+
 TEST(Remapping, ConservesMassAndIsAccurate) {
   auto u = [](const Vec3& n) -> Vec3 { return Vec3(0, 0, 1).cross(n) * 30.0; };
   const OperatorSetup s = make_setup(2562, 0.3, u);
