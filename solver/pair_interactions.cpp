@@ -345,22 +345,25 @@ std::size_t twice_at_particles(const Particles& p, const PairGeometry& g, double
         // The query and the unit vectors as MlsReconstruction has them
         // (position / a), its tangent coordinates (offsets from the query).
         const std::size_t i = first + static_cast<std::size_t>(l);
-        const Vec3 q = p.position(i) / radius;
-        const TangentFrame frame(q);
+        const double qx = p.x[i] / radius, qy = p.y[i] / radius, qz = p.z[i] / radius;
+        const TangentFrame frame(Vec3(qx, qy, qz));
+        const double e1x = frame.e1.x(), e1y = frame.e1.y(), e1z = frame.e1.z();
+        const double e2x = frame.e2.x(), e2y = frame.e2.y(), e2z = frame.e2.z();
         MlsNeighbourhood& n = h[l];
-        n.index.assign(1, static_cast<std::uint32_t>(i));
-        n.w.assign(1, self_weight);
-        n.xi.assign(1, 0.0);
-        n.eta.assign(1, 0.0);
+        const std::size_t most = g.start[i + 1] - g.start[i] + 1;
+        n.index.resize(most), n.w.resize(most), n.xi.resize(most), n.eta.resize(most);
+        n.index[0] = static_cast<std::uint32_t>(i), n.w[0] = self_weight, n.xi[0] = n.eta[0] = 0.0;
+        std::size_t m = 1;
         for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
-          if (!(g.w[k] > 0)) continue;
           const std::uint32_t j = g.index[k];
-          const Vec3 d = p.position(j) / radius - q;
-          n.index.push_back(j);
-          n.w.push_back(g.w[k]);
-          n.xi.push_back((d.x() * frame.e1.x() + d.y() * frame.e1.y() + d.z() * frame.e1.z()) * inv_s);
-          n.eta.push_back((d.x() * frame.e2.x() + d.y() * frame.e2.y() + d.z() * frame.e2.z()) * inv_s);
+          const double dx = p.x[j] / radius - qx, dy = p.y[j] / radius - qy, dz = p.z[j] / radius - qz;
+          n.index[m] = j;
+          n.w[m] = g.w[k];
+          n.xi[m] = (dx * e1x + dy * e1y + dz * e1z) * inv_s;
+          n.eta[m] = (dx * e2x + dy * e2y + dz * e2z) * inv_s;
+          m += g.w[k] > 0; // a pair at the support's edge (W = 0) is no sample
         }
+        n.index.resize(m), n.w.resize(m), n.xi.resize(m), n.eta.resize(m);
       }
       fallbacks += mls_constant_weights(degree, h, lanes, weight, scratch);
       for (int l = 0; l < lanes; ++l) {
