@@ -98,6 +98,19 @@ TEST(NeighbourSearch, QueriesLargerThanTheCellSizeStayExact) {
 }
 
 namespace {
+// Particles at the unit vectors 'points' on the sphere of radius a, ids in
+// order, all owned.
+Particles at_points(const std::vector<Vec3>& points, double a) {
+  Particles p;
+  p.resize(points.size());
+  p.owned = points.size();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    p.id[i] = static_cast<std::int64_t>(i);
+    p.set_position(i, a * points[i]);
+  }
+  return p;
+}
+
 // Every particle moved by just under 'step' [m] (chord), tangentially in a
 // random direction.
 void move_all(Particles& p, double step, double a, std::mt19937_64& rng) {
@@ -138,14 +151,7 @@ std::size_t expect_every_pair_within(const NeighbourList& list, const Particles&
 TEST(NeighbourLists, NearListKeepsEveryPairWithinTheSupportWhileValid) {
   std::mt19937_64 rng(7);
   const double a = 6.371e6, support = 0.25 * a, wide_skin = 1.0, near_skin = 0.3;
-  const auto points = uniform_set(900, rng);
-  Particles p;
-  p.resize(points.size());
-  p.owned = points.size();
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    p.id[i] = static_cast<std::int64_t>(i);
-    p.set_position(i, a * points[i]);
-  }
+  Particles p = at_points(uniform_set(900, rng), a);
   NeighbourList wide, near;
   wide.build(p, support, wide_skin, a);
   near.build_within(wide, p, support, near_skin, a);
@@ -174,14 +180,7 @@ TEST(NeighbourLists, NearListKeepsEveryPairWithinTheSupportWhileValid) {
 TEST(NeighbourLists, LateNearListKeepsEveryPairWithinTheSupportWhileValid) {
   std::mt19937_64 rng(11);
   const double a = 6.371e6, support = 0.25 * a, wide_skin = 1.0;
-  const auto points = uniform_set(900, rng);
-  Particles p;
-  p.resize(points.size());
-  p.owned = points.size();
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    p.id[i] = static_cast<std::int64_t>(i);
-    p.set_position(i, a * points[i]);
-  }
+  Particles p = at_points(uniform_set(900, rng), a);
   NeighbourList wide, near;
   wide.build(p, support, wide_skin, a);
   // Unmoved, nearly the wide skin: short of it as the chord is concave in
