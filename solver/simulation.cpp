@@ -436,8 +436,9 @@ void Simulation::evaluate_initial_forces(bool want_vorticity) {
 
 void Simulation::remap(bool want_vorticity) {
   // Every particle of the flow on every rank, in id order (each new value
-  // reads the flow within its MLS support, two supports with twicing): the
-  // new state then does not depend on the decomposition.
+  // reads the flow within its MLS support; with twicing that flow is twiced
+  // first, each rank at its own particles, over their pairs in id order):
+  // the new state then does not depend on the decomposition.
   auto fields = particle_fields(p_);
   // Twicing at the particles from this step's pairs (within the support
   // already: no search), each rank its own; the flow then carries the
