@@ -42,6 +42,11 @@ private:
   // passed, written at their front in the cell's order.
   template <bool Offsets, class Out> void visit_chunks(const Vec3& unit_query, double rho, Out& out) const;
   static constexpr std::size_t chunk = 64;
+  // What out.space() gives.
+  struct Space {
+    std::uint32_t* j;
+    double *dx, *dy, *dz;
+  };
 
   SphericalCellGrid cells_;
   double cell_angle_, chord_cell_angle_; // the usual query's angle and its chord, 2 sin(angle / 2)
@@ -80,10 +85,6 @@ template <bool Offsets, class Out> void NeighbourGrid::visit_chunks(const Vec3& 
 
 template <class F> void NeighbourGrid::for_each_within(const Vec3& q, double rho, F&& f) const {
   // Without the offsets: the neighbour lists' search does not read them.
-  struct Space {
-    std::uint32_t* j;
-    double *dx, *dy, *dz;
-  };
   struct ToVisitor {
     F& f;
     std::uint32_t passed[chunk];
@@ -98,10 +99,6 @@ template <class F> void NeighbourGrid::for_each_within(const Vec3& q, double rho
 inline std::size_t NeighbourGrid::append_within(const Vec3& q, double rho, std::vector<std::uint32_t>& index,
                                                 std::vector<double>& dx, std::vector<double>& dy,
                                                 std::vector<double>& dz, std::size_t count) const {
-  struct Space {
-    std::uint32_t* j;
-    double *dx, *dy, *dz;
-  };
   struct ToArrays {
     std::vector<std::uint32_t>& index;
     std::vector<double>&dx, &dy, &dz;

@@ -452,11 +452,10 @@ void Simulation::remap(bool want_vorticity) {
     if (terms_.topography)
       for (std::size_t j = 0; j < p_.size(); ++j) surface[j] += bottom_[j];
     twicing_fallbacks = twice_at_particles(p_, pairs(), kernel_->value(0.0), radius_, H_,
-                                           settings_.scheme.remap_degree, {&surface, &p_.u, &p_.v, &p_.w}, twiced);
-    fields[3].values = &twiced[1];
-    fields[4].values = &twiced[2];
-    fields[5].values = &twiced[3];
-    fields[7].values = &twiced[0];
+                                           settings_.scheme.remap_degree, {&p_.u, &p_.v, &p_.w, &surface}, twiced);
+    // particle_fields()' order, which into[] below reads back.
+    fields = {{&p_.x, 1}, {&p_.y, 1}, {&p_.z, 1}, {&twiced[0], 1}, {&twiced[1], 1}, {&twiced[2], 1}, {&p_.m, 1},
+              {&twiced[3], 1}};
   }
   std::vector<std::int64_t> ids;
   std::vector<std::vector<double>> g;
