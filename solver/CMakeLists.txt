@@ -10,6 +10,7 @@ add_library(sphsw_solver STATIC
   particles.cpp
   instruction_set.cpp
   pair_interactions.cpp
+  particle_motion.cpp
   mls_reconstruction.cpp
   remapping.cpp
   mass_fit.cpp

@@ -54,34 +54,4 @@ inline Vec3 away_tangent(const Vec3& ni, const Vec3& nj) {
 // Removes the component of v along the unit normal n.
 inline Vec3 tangent_part(const Vec3& v, const Vec3& n) { return v - v.dot(n) * n; }
 
-// v rotated by phi about the unit normal n, with cos(phi) and sin(phi)
-// given (a kick rotates twice by one angle: one sincos instead of two).
-inline Vec3 rotate_about_normal(const Vec3& v, const Vec3& n, double cos_phi, double sin_phi) {
-  return cos_phi * v + sin_phi * n.cross(v);
-}
-
-// Rotates the tangent vector v about the unit normal n by the angle phi
-// (counter-clockwise seen from outside the sphere). Rodrigues' formula with
-// v . n = 0.
-inline Vec3 rotate_about_normal(const Vec3& v, const Vec3& n, double phi) {
-  return rotate_about_normal(v, n, std::cos(phi), std::sin(phi));
-}
-
-// Moves a particle along its great circle for a time dt at constant speed,
-// transporting its velocity in parallel: the exact solution of the
-// constrained free motion DX/Dt = u, Du/Dt = -(|u|^2/a^2) X. This is the
-// drift of the constrained (RATTLE-like) integrator: it keeps |X| = a and
-// X . u = 0 exactly, up to round-off.
-inline void geodesic_drift(Vec3& X, Vec3& u, double dt, double radius) {
-  const double speed = u.norm();
-  if (speed == 0.0) return;
-  const double phi = speed * dt / radius;
-  const Vec3 n = X / radius, e = u / speed;
-  const double c = std::cos(phi), s = std::sin(phi);
-  const Vec3 n_new = c * n + s * e;
-  const Vec3 e_new = c * e - s * n;
-  X = radius * n_new.normalized();
-  u = speed * tangent_part(e_new, n_new.normalized()).normalized();
-}
-
 } // namespace sphsw

@@ -614,28 +614,10 @@ const Simulation::SourcesAtParticles& Simulation::sources_at(double t) {
 }
 
 void Simulation::kick(double dt) {
-  for (std::size_t i = 0; i < p_.owned; ++i) {
-    const Vec3 n = p_.position(i) / radius_;
-    Vec3 U = p_.velocity(i);
-    // Coriolis, -f n x u, rotates u about n at the rate -f: split around the
-    // force kick so that the half kick stays symmetric in time.
-    const double half_turn = terms_.coriolis ? -2.0 * omega_.dot(n) * 0.5 * dt : 0.0;
-    const double c = std::cos(half_turn), s = std::sin(half_turn);
-    if (half_turn != 0.0) U = rotate_about_normal(U, n, c, s);
-    U += dt * Vec3(ax_[i], ay_[i], az_[i]);
-    if (half_turn != 0.0) U = rotate_about_normal(U, n, c, s);
-    p_.set_velocity(i, tangent_part(U, n));
-  }
+  kick_velocities(p_, ax_, ay_, az_, {omega_.x(), omega_.y(), omega_.z()}, terms_.coriolis, dt, radius_);
 }
 
-void Simulation::drift(double dt) {
-  for (std::size_t i = 0; i < p_.owned; ++i) {
-    Vec3 X = p_.position(i), U = p_.velocity(i);
-    geodesic_drift(X, U, dt, radius_);
-    p_.set_position(i, X);
-    p_.set_velocity(i, U);
-  }
-}
+void Simulation::drift(double dt) { drift_on_great_circles(p_, dt, radius_); }
 
 void Simulation::advect(double dt) {
   const double t = time_;

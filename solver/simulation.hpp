@@ -40,6 +40,7 @@
 #include "solver/neighbour_list.hpp"
 #include "solver/pair_interactions.hpp"
 #include "solver/particle_exchange.hpp"
+#include "solver/particle_motion.hpp"
 #include "solver/particle_set.hpp"
 #include "solver/particle_snapshot.hpp"
 #include "solver/particles.hpp"

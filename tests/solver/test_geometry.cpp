@@ -1,4 +1,5 @@
-// Geometry on the sphere: distances, tangents and the geodesic drift.
+// Geometry on the sphere: distances and tangents (the drift and the
+// rotation: test_particle_motion.cpp).
 #include "solver/geometry.hpp"
 
 #include <gtest/gtest.h>
@@ -54,32 +55,6 @@ TEST(Geometry, AwayTangentIsUnitAndOrthogonalToPosition) {
     // It lies in the plane of the great circle through a and b.
     EXPECT_NEAR(t.dot(a.cross(b).normalized()), 0.0, 8e-16 / s);
   }
-}
-
-TEST(Geometry, GeodesicDriftStaysOnSphereAndTangent) {
-  std::mt19937_64 rng(4);
-  const double a = 6.37122e6;
-  for (int k = 0; k < 200; ++k) {
-    Vec3 X = a * random_unit(rng);
-    Vec3 U = 150.0 * random_tangent(X / a, rng);
-    const Vec3 L0 = X.cross(U);
-    for (int s = 0; s < 1000; ++s) geodesic_drift(X, U, 600.0, a);
-    // Renormalised every step: |X| = a and X . u = 0 to round-off.
-    EXPECT_NEAR(X.norm() / a, 1.0, 1e-15 * 8);
-    EXPECT_NEAR(X.normalized().dot(U) / U.norm(), 0.0, 1e-14);
-    EXPECT_NEAR(U.norm(), 150.0, 150.0 * 1e-13);
-    // Free motion on a great circle keeps X x u: 1000 steps of round-off.
-    EXPECT_NEAR((X.cross(U) - L0).norm() / L0.norm(), 0.0, 1e-12);
-  }
-}
-
-TEST(Geometry, RotationAboutNormalIsCoriolisSolution) {
-  // u' = -f n x u has the solution u(t) = R_n(-f t) u(0).
-  const Vec3 n(0, 0, 1), u(10, 0, 0);
-  const double f = 1e-4, t = 100;
-  const Vec3 r = rotate_about_normal(u, n, -f * t);
-  EXPECT_NEAR(r.x(), 10 * std::cos(f * t), 1e-13);
-  EXPECT_NEAR(r.y(), -10 * std::sin(f * t), 1e-13);
 }
 
 TEST(Geometry, CentralAngleFromChordMatchesAtan2Form) {
