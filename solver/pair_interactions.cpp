@@ -58,9 +58,9 @@ template <bool Full> struct PairTerms {
 // geometry and the kernel of the compacted pairs are computed without
 // branches, so that they vectorise. With 'Full' the pair geometry's c_ij
 // and q_ij and the summation depth too, else W_ij alone.
+// Empties g for a pass over the owned particles.
 template <bool Full>
-void pair_pass(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
-               PairGeometry& g, std::vector<double>* depth, InstructionSet set) {
+void start_pair_pass(const Particles& p, const NeighbourList& list, PairGeometry& g, std::vector<double>* depth) {
   g.start.assign(p.owned + 1, 0);
   for (auto* a : {&g.cos_angle, &g.w, &g.dw_over_sin}) a->clear();
   g.index.clear();
@@ -72,18 +72,25 @@ void pair_pass(const Particles& p, const NeighbourList& list, const SphericalKer
     g.dw_over_sin.reserve(reserve);
     depth->resize(p.size());
   }
+}
+
+// The pass over owned particles begin .. end - 1, appended to g (after
+// start_pair_pass() and the particles before begin). Every loop is element
+// by element or a sum in pair order, so the results are the same on each
+// instruction set.
+template <bool Full>
+void pair_pass_over(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+                    PairGeometry& g, std::vector<double>* depth, std::size_t begin, std::size_t end) {
   const double inv_a = 1.0 / radius, w0 = kernel.value(0.0);
   // Chord of the support: pairs in the Verlet skin beyond it are skipped on
   // the squared chord, before any transcendental function.
   const double chord_max = 2.0 * std::sin(0.5 * kernel.support() / radius);
   const double chord2_max = chord_max * chord_max;
-  // Every loop is element by element or a sum in pair order, so the
-  // results are the same on each instruction set.
-  with_instruction_set(set, [&] {
+  {
     std::vector<std::uint32_t> inside;
     std::vector<double> chord2, w, cosine, dw_over_sin;
     PairTerms<Full> terms;
-    for (std::size_t i = 0; i < p.owned; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
       const std::size_t listed = list.start[i + 1] - list.start[i];
       inside.resize(listed);
@@ -117,7 +124,14 @@ void pair_pass(const Particles& p, const NeighbourList& list, const SphericalKer
       g.w.insert(g.w.end(), w.begin(), w.end());
       g.start[i + 1] = g.index.size();
     }
-  });
+  }
+}
+
+template <bool Full>
+void pair_pass(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
+               PairGeometry& g, std::vector<double>* depth, InstructionSet set) {
+  start_pair_pass<Full>(p, list, g, depth);
+  with_instruction_set(set, [&] { pair_pass_over<Full>(p, list, kernel, radius, g, depth, 0, p.owned); });
 }
 
 } // namespace
@@ -210,7 +224,7 @@ void fit_one_particle(const Particles& p, std::size_t i, double radius, double s
 // returned for fit_one_particle.
 template <int Degree>
 void batched_gradient_weights(const Particles& p, double radius, double smoothing_length, PairGeometry& g,
-                              std::vector<std::size_t>& undetermined) {
+                              std::vector<std::size_t>& undetermined, std::size_t begin, std::size_t end) {
   const double inv_a = 1.0 / radius, inv_s = radius / smoothing_length, inv_H = 1.0 / smoothing_length;
   // Per batch: the neighbours' positions and weights gathered lane by lane
   // into memory (a lane's pairs are contiguous), then everything else on
@@ -218,18 +232,18 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
   // vector one lane at a time in registers stalls on every lane (narrow
   // stores forwarded to a wide load); in memory the loads come later.
   LaneArray xj, yj, zj, xi, eta, w, gx, gy, gz;
-  for (std::size_t first = 0; first < p.owned; first += lane_count) {
+  for (std::size_t first = begin; first < end; first += lane_count) {
     // Lane l is particle first + l; lanes past the last particle have no
     // samples (their fit fails and is ignored).
-    std::size_t begin[lane_count], count[lane_count];
+    std::size_t start[lane_count], count[lane_count];
     alignas(64) double frame[9][lane_count] = {};
     std::size_t samples = 0;
     for (int l = 0; l < lane_count; ++l) {
       const std::size_t i = first + static_cast<std::size_t>(l);
-      begin[l] = i < p.owned ? g.start[i] : 0;
-      count[l] = i < p.owned ? g.start[i + 1] - g.start[i] : 0;
+      start[l] = i < end ? g.start[i] : 0;
+      count[l] = i < end ? g.start[i + 1] - g.start[i] : 0;
       samples = std::max(samples, count[l]);
-      if (i >= p.owned) continue;
+      if (i >= end) continue;
       const TangentFrame f(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) * inv_a);
       const double values[9] = {f.n.x(), f.n.y(), f.n.z(), f.e1.x(), f.e1.y(), f.e1.z(), f.e2.x(), f.e2.y(), f.e2.z()};
       for (int c = 0; c < 9; ++c) frame[c][l] = values[c];
@@ -243,9 +257,9 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
       // A lane's samples beyond its count: the particle itself (tangent
       // coordinates zero) with weight zero.
       for (std::size_t k = 0; k < count[l]; ++k) {
-        const std::size_t j = g.index[begin[l] + k];
+        const std::size_t j = g.index[start[l] + k];
         xj[k][l] = p.x[j] * inv_a, yj[k][l] = p.y[j] * inv_a, zj[k][l] = p.z[j] * inv_a;
-        w[k][l] = g.w[begin[l] + k];
+        w[k][l] = g.w[start[l] + k];
       }
       for (std::size_t k = count[l]; k < samples; ++k) {
         xj[k][l] = frame[0][l], yj[k][l] = frame[1][l], zj[k][l] = frame[2][l];
@@ -274,15 +288,32 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
     for (int l = 0; l < lane_count; ++l) {
       if (!ok[l]) continue;
       for (std::size_t k = 0; k < count[l]; ++k) {
-        g.gx[begin[l] + k] = gx[k][l];
-        g.gy[begin[l] + k] = gy[k][l];
-        g.gz[begin[l] + k] = gz[k][l];
+        g.gx[start[l] + k] = gx[k][l];
+        g.gy[start[l] + k] = gy[k][l];
+        g.gz[start[l] + k] = gz[k][l];
       }
     }
     for (int l = 0; l < lane_count; ++l)
-      if (first + static_cast<std::size_t>(l) < p.owned && !ok[l]) undetermined.push_back(first + l);
+      if (first + static_cast<std::size_t>(l) < end && !ok[l]) undetermined.push_back(first + l);
   }
 }
+
+// The particles whose batched fit was not determined: fitted one by one,
+// from the requested degree down to the highest one the neighbourhood
+// supports.
+void fall_back(const Particles& p, double radius, double smoothing_length, int degree, PairGeometry& g,
+               const std::vector<std::size_t>& undetermined) {
+  FitWorkspace workspace;
+  for (std::size_t i : undetermined) {
+    ++g.fit_fallbacks;
+    fit_one_particle(p, i, radius, smoothing_length, degree - 1, g, workspace);
+  }
+}
+
+// Owned particles per chunk of pair_and_gradient_weights(): a multiple of
+// the batch, its pairs (about 27 each, 36 bytes with their weights) well
+// inside the 1 MB second-level cache.
+constexpr std::size_t weights_chunk = 32 * lane_count;
 
 } // namespace
 
@@ -298,17 +329,35 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
   std::vector<std::size_t> undetermined;
   if (degree < 1 || degree > 3) throw std::invalid_argument("least-squares gradient: the degree must be 1, 2 or 3");
   with_instruction_set(set, [&] {
-    if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined);
-    if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined);
-    if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined);
+    if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined, 0, p.owned);
+    if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined, 0, p.owned);
+    if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined, 0, p.owned);
   });
-  // Fall back from the requested degree to the highest one the
-  // neighbourhood supports.
-  FitWorkspace workspace;
-  for (std::size_t i : undetermined) {
-    ++g.fit_fallbacks;
-    fit_one_particle(p, i, radius, smoothing_length, degree - 1, g, workspace);
+  fall_back(p, radius, smoothing_length, degree, g, undetermined);
+}
+
+void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
+                               double radius, double smoothing_length, int degree, PairGeometry& g) {
+  if (degree < 1 || degree > 3) throw std::invalid_argument("least-squares gradient: the degree must be 1, 2 or 3");
+  start_pair_pass<false>(p, list, g, nullptr);
+  for (auto* weights : {&g.gx, &g.gy, &g.gz}) {
+    weights->clear();
+    weights->reserve(list.pairs());
   }
+  g.fit_fallbacks = 0;
+  std::vector<std::size_t> undetermined;
+  with_instruction_set(instruction_set_in_use(), [&] {
+    for (std::size_t begin = 0; begin < p.owned; begin += weights_chunk) {
+      const std::size_t end = std::min(p.owned, begin + weights_chunk);
+      pair_pass_over<false>(p, list, kernel, radius, g, nullptr, begin, end);
+      // Every entry is written: a fit's weights, or fall_back()'s.
+      for (auto* weights : {&g.gx, &g.gy, &g.gz}) weights->resize(g.pairs());
+      if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined, begin, end);
+      if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined, begin, end);
+      if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined, begin, end);
+    }
+  });
+  fall_back(p, radius, smoothing_length, degree, g, undetermined);
 }
 
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,

@@ -73,6 +73,14 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
                                     PairGeometry& geometry, InstructionSet set);
 
+// pair_weights() and then least_squares_gradient_weights(), to the bit, in
+// one sweep: chunk by chunk of the owned particles, so that each chunk's
+// pairs and W_ij are fitted while they are in cache (written by the one and
+// read back by the other they came from memory: a fifth of the fit's time).
+// On the instruction set in use.
+void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
+                               double radius, double smoothing_length, int degree, PairGeometry& geometry);
+
 // Surface divergence of the velocity at the owned particles by the
 // least-squares weights: div_s u_i = sum_j g_ij . (u_j - u_i), the trace of
 // the tangent gradient of the Cartesian components (exact for tangent u: the

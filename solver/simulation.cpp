@@ -386,19 +386,19 @@ void Simulation::update_pairs(bool want_vorticity) {
     return;
   }
   PairGeometry& g = at_reference ? reference_pairs_ : geometry_;
+  // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error from
+  // 1.0e-2 (corrected SPH) to 5.0e-5 (docs/solver.md).
+  constexpr int gradient_degree = 3;
   if (weights_only) {
     // What pair_forces() then reads (its least-squares loop) and the fit
-    // needs: the pairs and W_ij, no depth sum, c_ij or q_ij.
-    pair_weights(p_, pair_list(), *kernel_, radius_, g);
+    // needs: the pairs and W_ij, no depth sum, c_ij or q_ij; the fit's
+    // g_ij in the same sweep.
+    pair_and_gradient_weights(p_, pair_list(), *kernel_, radius_, H_, gradient_degree, g);
   } else {
     summation_depth(p_, pair_list(), *kernel_, radius_, g, continuity ? summed_depth_ : p_.h);
+    if (least_squares) least_squares_gradient_weights(p_, radius_, H_, gradient_degree, g);
   }
-  if (settings_.scheme.gradient == PressureGradient::least_squares) {
-    // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error
-    // from 1.0e-2 (corrected SPH) to 5.0e-5 (docs/solver.md).
-    least_squares_gradient_weights(p_, radius_, H_, 3, g);
-    gradient_fallbacks_ += g.fit_fallbacks;
-  }
+  if (least_squares) gradient_fallbacks_ += g.fit_fallbacks;
   if (at_reference) reference_pairs_configuration_ = configuration;
 }
 

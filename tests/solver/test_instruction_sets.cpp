@@ -2,7 +2,8 @@
 // and the batched least-squares fit (polynomial_fit_batch.hpp): the same
 // results to the bit on every set this machine runs, and the weights of the
 // one-particle fit (LocalPolynomialFit) to round-off, fallbacks included;
-// the depth pass's short form (pair_weights) the full one's pairs; and the
+// the depth pass's short form (pair_weights) the full one's pairs, and with
+// the fit in one sweep the two passes'; and the
 // batched MLS reconstruction the one-query fit.
 #include "solver/geometry.hpp"
 #include "solver/instruction_set.hpp"
@@ -202,6 +203,28 @@ TEST(PairWeights, AreTheDepthPassPairsAndCompleteToItsGeometry) {
     EXPECT_TRUE(part.complete());
     EXPECT_TRUE(same_bits(part.cos_angle, full.cos_angle)) << n;
     EXPECT_TRUE(same_bits(part.dw_over_sin, full.dw_over_sin)) << n;
+  }
+}
+
+TEST(PairWeights, WithTheGradientWeightsInOneSweepAreTheTwoPasses) {
+  // pair_and_gradient_weights() runs pair_weights() and the fit chunk by
+  // chunk (256 particles): the pairs, W_ij, g_ij and the fallback count must
+  // be the two passes' to the bit. N = 2562 with a support of 2 H (ten
+  // chunks, the last one partial) and of 1.2 H (many fits falling back to a
+  // lower degree, so that the fallbacks' weights are placed too).
+  for (double support : {2.0, 1.2}) {
+    const Arrangement s = disordered_set(2562, support);
+    PairGeometry two, one;
+    pair_weights(s.p, s.list, *s.kernel, a, two);
+    least_squares_gradient_weights(s.p, a, s.H, 3, two);
+    pair_and_gradient_weights(s.p, s.list, *s.kernel, a, s.H, 3, one);
+    EXPECT_TRUE(same_bits(one.start, two.start) && same_bits(one.index, two.index)) << support;
+    EXPECT_TRUE(same_bits(one.w, two.w)) << support;
+    EXPECT_TRUE(same_bits(one.gx, two.gx) && same_bits(one.gy, two.gy) && same_bits(one.gz, two.gz)) << support;
+    EXPECT_EQ(one.fit_fallbacks, two.fit_fallbacks) << support;
+    if (support < 2) {
+      EXPECT_GT(two.fit_fallbacks, 100u); // the fallbacks are tested
+    }
   }
 }
 
