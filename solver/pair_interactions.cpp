@@ -53,11 +53,6 @@ template <bool Full> struct PairTerms {
   }
 };
 
-// The depth pass: per particle, in three loops: the listed pairs are tested
-// and the pairs inside the support compacted (a branch per pair), then the
-// geometry and the kernel of the compacted pairs are computed without
-// branches, so that they vectorise. With 'Full' the pair geometry's c_ij
-// and q_ij and the summation depth too, else W_ij alone.
 // Empties g for a pass over the owned particles.
 template <bool Full>
 void start_pair_pass(const Particles& p, const NeighbourList& list, PairGeometry& g, std::vector<double>* depth) {
@@ -74,10 +69,15 @@ void start_pair_pass(const Particles& p, const NeighbourList& list, PairGeometry
   }
 }
 
-// The pass over owned particles begin .. end - 1, appended to g (after
-// start_pair_pass() and the particles before begin). Every loop is element
-// by element or a sum in pair order, so the results are the same on each
-// instruction set.
+// The depth pass over owned particles begin .. end - 1, appended to g
+// (after start_pair_pass() and the particles before begin). Per particle,
+// in three loops: the listed pairs are tested and the pairs inside the
+// support compacted (a branch per pair), then the geometry and the kernel
+// of the compacted pairs are computed without branches, so that they
+// vectorise. With 'Full' the pair geometry's c_ij and q_ij and the
+// summation depth too, else W_ij alone. Every loop is element by element
+// or a sum in pair order, so the results are the same on each instruction
+// set.
 template <bool Full>
 void pair_pass_over(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel, double radius,
                     PairGeometry& g, std::vector<double>* depth, std::size_t begin, std::size_t end) {
@@ -219,9 +219,9 @@ void fit_one_particle(const Particles& p, std::size_t i, double radius, double s
               weights->begin() + static_cast<std::ptrdiff_t>(end), 0.0);
 }
 
-// The fits of 'Degree' for the owned particles, eight at a time
-// (polynomial_fit_batch.hpp); the particles whose fit is not determined are
-// returned for fit_one_particle.
+// The fits of 'Degree' for owned particles begin .. end - 1, eight at a
+// time (polynomial_fit_batch.hpp); the particles whose fit is not
+// determined are added to 'undetermined' for fall_back().
 template <int Degree>
 void batched_gradient_weights(const Particles& p, double radius, double smoothing_length, PairGeometry& g,
                               std::vector<std::size_t>& undetermined, std::size_t begin, std::size_t end) {

@@ -68,7 +68,7 @@ void kick_velocities(Particles& p, const std::vector<double>& ax, const std::vec
     for (std::size_t first = 0; first < p.owned; first += lane_count) {
       const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, p.owned - first));
       const LaneComponents n{load(x, first, lanes, radius) / radius, load(y, first, lanes, 0.0) / radius,
-                                load(z, first, lanes, 0.0) / radius};
+                             load(z, first, lanes, 0.0) / radius};
       LaneComponents U{load(u, first, lanes, 0.0), load(v, first, lanes, 0.0), load(w, first, lanes, 0.0)};
       const Lanes half_turn =
           coriolis ? -2.0 * (omega.x * n.x + omega.y * n.y + omega.z * n.z) * 0.5 * dt : broadcast(0.0);

@@ -1,9 +1,10 @@
 // The owned particles' motion between force evaluations: the kick and the
-// drift of the step (docs/method.md, "Time stepping"). The per-particle
-// formulas are templates on the number type, double or Lanes (eight
-// particles at once, simd_lanes.hpp), so that the loops over the particle
-// arrays run on whole vectors with the scalar formula's arithmetic in every
-// lane; the turns' sines and cosines come from small_angle_sine_cosine.hpp.
+// drift of the kick-drift-kick step (docs/method.md, the entries of this
+// file and of simulation.cpp). The per-particle formulas are templates on
+// the number type, double or Lanes (eight particles at once,
+// simd_lanes.hpp), so that the loops over the particle arrays run on whole
+// vectors with the scalar formula's arithmetic in every lane; the turns'
+// sines and cosines come from small_angle_sine_cosine.hpp.
 #pragma once
 
 #include "solver/particles.hpp"
@@ -55,14 +56,12 @@ SPHSW_LANES_INLINE V rotate_about_normal(const V& v, const V& n, S cos_phi, S si
 template <class V, class S>
 SPHSW_LANES_INLINE void geodesic_drift(V& X, V& u, S speed, S cos_phi, S sin_phi, double radius) {
   const V n{X.x / radius, X.y / radius, X.z / radius}, e{u.x / speed, u.y / speed, u.z / speed};
-  const V n_new = normalized(V{cos_phi * n.x + sin_phi * e.x, cos_phi * n.y + sin_phi * e.y,
-                                                       cos_phi * n.z + sin_phi * e.z});
-  const V e_new{cos_phi * e.x - sin_phi * n.x, cos_phi * e.y - sin_phi * n.y,
-                            cos_phi * e.z - sin_phi * n.z};
+  const V n_new =
+      normalized(V{cos_phi * n.x + sin_phi * e.x, cos_phi * n.y + sin_phi * e.y, cos_phi * n.z + sin_phi * e.z});
+  const V e_new{cos_phi * e.x - sin_phi * n.x, cos_phi * e.y - sin_phi * n.y, cos_phi * e.z - sin_phi * n.z};
   // e_new made tangent at n_new to round-off, and unit.
   const auto along = dot(e_new, n_new);
-  const V t =
-      normalized(V{e_new.x - along * n_new.x, e_new.y - along * n_new.y, e_new.z - along * n_new.z});
+  const V t = normalized(V{e_new.x - along * n_new.x, e_new.y - along * n_new.y, e_new.z - along * n_new.z});
   X = {radius * n_new.x, radius * n_new.y, radius * n_new.z};
   u = {speed * t.x, speed * t.y, speed * t.z};
 }

@@ -13,6 +13,9 @@
 //             default scheme's steps between outputs compute);
 //   lsq       least_squares_gradient_weights, cubic: per particle the
 //             normal matrix over its pairs, its factorisation, the weights;
+//   sweep     pair_and_gradient_weights: weights and lsq in one sweep,
+//             chunk by chunk (what the default scheme's steps between
+//             outputs run);
 //   div       surface_divergence (two per step: the depth's half steps);
 //   force     pair_forces, least-squares gradient (the default);
 // and step = Simulation::step, remaps (one per remap_every steps) included.
@@ -85,10 +88,10 @@ int main(int argc, char** argv) {
   }
   if (sizes.empty()) sizes = {10242, 40962};
   const auto c = make_case("W6", {});
-  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "N", "nbrs", "list pairs", "search", "depth",
-              "weights", "lsq", "div", "force", "step", "step", "us/part.", "bytes/");
-  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "", "", "", "Mpair/s", "Mpair/s",
-              "Mpair/s", "Mpair/s", "Mpair/s", "Mpair/s", "Mpair/s", "s", "step", "particle");
+  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "N", "nbrs", "list pairs", "search",
+              "depth", "weights", "lsq", "sweep", "div", "force", "step", "step", "us/part.", "bytes/");
+  std::printf("%8s %6s %11s %9s %9s %9s %9s %9s %9s %9s %9s %10s %10s %9s\n", "", "", "", "Mpair/s", "Mpair/s",
+              "Mpair/s", "Mpair/s", "Mpair/s", "Mpair/s", "Mpair/s", "Mpair/s", "s", "step", "particle");
   for (std::size_t n : sizes) {
     const double rss0 = resident_bytes();
     SimulationSettings s;
@@ -120,15 +123,19 @@ int main(int argc, char** argv) {
         seconds_per_call(reps, [&] { pair_weights(p, list, sim.kernel(), earth::radius, short_form); });
     const double lsq_s = seconds_per_call(
         reps, [&] { least_squares_gradient_weights(p, earth::radius, sim.smoothing_length(), 3, g); });
+    PairGeometry swept;
+    const double sweep_s = seconds_per_call(reps, [&] {
+      pair_and_gradient_weights(p, list, sim.kernel(), earth::radius, sim.smoothing_length(), 3, swept);
+    });
     const double div_s = seconds_per_call(reps, [&] { surface_divergence(p, g, divergence); });
     const double force_s = seconds_per_call(reps, [&] { pair_forces(p, g, fs, earth::radius, forces); });
     // Whole steps, a multiple of the remap interval so remaps count at their rate.
     const int steps = s.scheme.remap_every > 0 ? s.scheme.remap_every : 10;
     const double step_s = seconds_per_call(steps, [&] { sim.step(sim.stable_time_step()); });
     const double listed = static_cast<double>(list.pairs()), pairs = static_cast<double>(g.pairs());
-    std::printf("%8zu %6.1f %11.0f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %10.4f %10.3f %9.0f\n", n,
+    std::printf("%8zu %6.1f %11.0f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %10.4f %10.3f %9.0f\n", n,
                 pairs / static_cast<double>(n), listed, listed / search_s / 1e6, listed / depth_s / 1e6,
-                listed / weights_s / 1e6, pairs / lsq_s / 1e6,
+                listed / weights_s / 1e6, pairs / lsq_s / 1e6, pairs / sweep_s / 1e6,
                 pairs / div_s / 1e6, pairs / force_s / 1e6, pairs / step_s / 1e6, step_s,
                 step_s / static_cast<double>(n) * 1e6, bytes);
     std::fflush(stdout);
@@ -138,7 +145,7 @@ int main(int argc, char** argv) {
   load >> l1;
   std::printf("(thread CPU time, the fastest of three timings, one rank, instruction set %s; 1-minute load average %s on %u\n"
               " cores. nbrs: pairs inside the support per particle. search, depth, weights: listed pairs (skin included)\n"
-              " per second; lsq, div, force, step:\n"
+              " per second; lsq, sweep, div, force, step:\n"
               " pairs inside the support per second. bytes/particle: resident-set growth over the run's\n"
               " set-up and 5 steps, divided by N. W6, default scheme, after 5 steps.)\n",
               name(instruction_set_in_use()), l1.c_str(), std::max(1u, static_cast<unsigned>(sysconf(_SC_NPROCESSORS_ONLN))));

@@ -209,9 +209,9 @@ TEST(PairWeights, AreTheDepthPassPairsAndCompleteToItsGeometry) {
 TEST(PairWeights, WithTheGradientWeightsInOneSweepAreTheTwoPasses) {
   // pair_and_gradient_weights() runs pair_weights() and the fit chunk by
   // chunk (256 particles): the pairs, W_ij, g_ij and the fallback count must
-  // be the two passes' to the bit. N = 2562 with a support of 2 H (ten
-  // chunks, the last one partial) and of 1.2 H (many fits falling back to a
-  // lower degree, so that the fallbacks' weights are placed too).
+  // be the two passes' to the bit. N = 2562 with a support of 2 H (eleven
+  // chunks, the last of two particles) and of 1.2 H (many fits falling back
+  // to a lower degree, so that the fallbacks' weights are placed too).
   for (double support : {2.0, 1.2}) {
     const Arrangement s = disordered_set(2562, support);
     PairGeometry two, one;
