@@ -117,25 +117,24 @@ bool NeighbourList::moved_beyond(const Particles& p, double distance) const {
   // Chord length bounds the arc from below, and the arc/chord ratio is 1 to
   // 1e-4 at these displacements; compare squared chords against the allowance
   // with that ratio folded in.
-  const double limit = distance * distance * (1 - 1e-3);
-  // Owned particles only: each rank answers for its own (ghosts are another
-  // rank's owned particles), and the ranks decide together.
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
-    if (dx * dx + dy * dy + dz * dz > limit) return true;
-  }
-  return false;
+  return largest_move_squared(p) > distance * distance * (1 - 1e-3);
 }
 
-double NeighbourList::largest_move(const Particles& p) const {
-  if (x0_.size() != p.size()) throw std::logic_error("NeighbourList::largest_move: the particles are not the list's");
+double NeighbourList::largest_move_squared(const Particles& p) const {
+  // Owned particles only: each rank answers for its own (ghosts are another
+  // rank's owned particles), and the ranks decide together.
   double largest2 = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
     const double d2 = dx * dx + dy * dy + dz * dz;
     largest2 = d2 > largest2 ? d2 : largest2;
   }
-  return std::sqrt(largest2);
+  return largest2;
+}
+
+double NeighbourList::largest_move(const Particles& p) const {
+  if (x0_.size() != p.size()) throw std::logic_error("NeighbourList::largest_move: the particles are not the list's");
+  return std::sqrt(largest_move_squared(p));
 }
 
 } // namespace sphsw

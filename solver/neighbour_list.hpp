@@ -76,6 +76,8 @@ public:
   std::vector<std::uint32_t> index;  // neighbour j (excludes i itself)
 
 private:
+  // The largest squared chord [m^2] an owned particle moved since build().
+  double largest_move_squared(const Particles& p) const;
   void search(const Particles& p, double support, double skin, double radius);
   // What needs_rebuild(), moved_beyond() and at_build_positions() compare
   // with, for build() and build_within() alike.

@@ -153,15 +153,11 @@ void ParticleExchange::migrate(Particles& p, const std::vector<ParticleField>& e
   resize_all(p, extra, n);
   for (std::size_t k = 0; k < arrived; ++k) unpack(p, all, keep.size() + k, &incoming[k * width]);
   p.owned = n;
-  // Owned particles in curve order of their cells, for memory locality in
-  // the pair loops (the results do not depend on storage order).
-  std::vector<std::size_t> key(n), order(n);
+  // Owned particles in storage_order() (the results do not depend on it).
+  std::vector<std::size_t> key(n);
   for (std::size_t i = 0; i < n; ++i)
     key[i] = d.curve_position(i < keep.size() ? kept_cell[i] : d.cells().cell_of(p.position(i) / radius));
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b];
-  });
+  const std::vector<std::size_t> order = storage_order(key, p.id);
   p.permute(order);
   for (const auto& f : extra) {
     std::vector<double> moved(f.values->size());

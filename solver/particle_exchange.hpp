@@ -14,7 +14,9 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 namespace sphsw {
@@ -38,6 +40,19 @@ struct ExchangeStatistics {
   double seconds = 0;                   // wall seconds inside exchanges
 };
 
+// The order migrate() stores owned particles in, for memory locality in the
+// pair loops: by the curve position of their cells, then by id. order[k] is
+// the index of the k-th; curve[i] and id[i] are particle i's.
+template <class Id>
+std::vector<std::size_t> storage_order(const std::vector<std::size_t>& curve, const std::vector<Id>& id) {
+  std::vector<std::size_t> order(curve.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return curve[a] != curve[b] ? curve[a] < curve[b] : id[a] < id[b];
+  });
+  return order;
+}
+
 class ParticleExchange {
 public:
   explicit ParticleExchange(MPI_Comm comm);
@@ -51,6 +66,7 @@ public:
   void select_owned(Particles& p, const std::vector<ParticleField>& fields, const DomainDecomposition& d,
                     double radius) const;
   // Moves every owned particle to the rank that owns its cell; drops ghosts.
+  // The owned particles are then in storage_order().
   void migrate(Particles& p, const std::vector<ParticleField>& fields, const DomainDecomposition& d,
                double radius);
   // Appends ghost copies of other ranks' particles within rho [rad] of this

@@ -520,11 +520,7 @@ void Simulation::remap(bool want_vorticity) {
       }
       // migrate()'s order (the ids are k): computed once instead of that
       // sort at every remap (4.5 ms at N = 40962).
-      std::vector<std::size_t> order(reference_owned_.size());
-      std::iota(order.begin(), order.end(), std::size_t{0});
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return curve[a] != curve[b] ? curve[a] < curve[b] : reference_owned_[a] < reference_owned_[b];
-      });
+      const std::vector<std::size_t> order = storage_order(curve, reference_owned_);
       std::vector<std::size_t> sorted(order.size());
       for (std::size_t t = 0; t < order.size(); ++t) sorted[t] = reference_owned_[order[t]];
       reference_owned_ = std::move(sorted);
