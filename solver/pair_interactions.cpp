@@ -86,44 +86,42 @@ void pair_pass_over(const Particles& p, const NeighbourList& list, const Spheric
   // the squared chord, before any transcendental function.
   const double chord_max = 2.0 * std::sin(0.5 * kernel.support() / radius);
   const double chord2_max = chord_max * chord_max;
-  {
-    std::vector<std::uint32_t> inside;
-    std::vector<double> chord2, w, cosine, dw_over_sin;
-    PairTerms<Full> terms;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
-      const std::size_t listed = list.start[i + 1] - list.start[i];
-      inside.resize(listed);
-      chord2.resize(listed);
-      std::size_t n = 0;
-      double farthest2 = 0;
-      for (std::size_t k = list.start[i]; k < list.start[i + 1]; ++k) {
-        const std::uint32_t j = list.index[k];
-        const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        inside[n] = j;
-        chord2[n] = d2;
-        const bool in_support = d2 < chord2_max;
-        farthest2 = in_support ? std::max(farthest2, d2) : farthest2;
-        n += in_support;
-      }
-      w.resize(n);
-      if (Full) {
-        cosine.resize(n);
-        dw_over_sin.resize(n);
-      }
-      terms.compute(chord2.data(), n, farthest2, radius, kernel, w.data(), cosine.data(), dw_over_sin.data());
-      if (Full) {
-        double sum = p.m[i] * w0;
-        for (std::size_t k = 0; k < n; ++k) sum += p.m[inside[k]] * w[k];
-        (*depth)[i] = sum;
-        g.cos_angle.insert(g.cos_angle.end(), cosine.begin(), cosine.end());
-        g.dw_over_sin.insert(g.dw_over_sin.end(), dw_over_sin.begin(), dw_over_sin.end());
-      }
-      g.index.insert(g.index.end(), inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(n));
-      g.w.insert(g.w.end(), w.begin(), w.end());
-      g.start[i + 1] = g.index.size();
+  std::vector<std::uint32_t> inside;
+  std::vector<double> chord2, w, cosine, dw_over_sin;
+  PairTerms<Full> terms;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
+    const std::size_t listed = list.start[i + 1] - list.start[i];
+    inside.resize(listed);
+    chord2.resize(listed);
+    std::size_t n = 0;
+    double farthest2 = 0;
+    for (std::size_t k = list.start[i]; k < list.start[i + 1]; ++k) {
+      const std::uint32_t j = list.index[k];
+      const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      inside[n] = j;
+      chord2[n] = d2;
+      const bool in_support = d2 < chord2_max;
+      farthest2 = in_support ? std::max(farthest2, d2) : farthest2;
+      n += in_support;
     }
+    w.resize(n);
+    if (Full) {
+      cosine.resize(n);
+      dw_over_sin.resize(n);
+    }
+    terms.compute(chord2.data(), n, farthest2, radius, kernel, w.data(), cosine.data(), dw_over_sin.data());
+    if (Full) {
+      double sum = p.m[i] * w0;
+      for (std::size_t k = 0; k < n; ++k) sum += p.m[inside[k]] * w[k];
+      (*depth)[i] = sum;
+      g.cos_angle.insert(g.cos_angle.end(), cosine.begin(), cosine.end());
+      g.dw_over_sin.insert(g.dw_over_sin.end(), dw_over_sin.begin(), dw_over_sin.end());
+    }
+    g.index.insert(g.index.end(), inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(n));
+    g.w.insert(g.w.end(), w.begin(), w.end());
+    g.start[i + 1] = g.index.size();
   }
 }
 
@@ -298,6 +296,19 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
   }
 }
 
+// batched_gradient_weights<Degree> for a run-time degree (check_gradient_degree()).
+inline void batched_gradient_weights_of(int degree, const Particles& p, double radius, double smoothing_length,
+                                        PairGeometry& g, std::vector<std::size_t>& undetermined, std::size_t begin,
+                                        std::size_t end) {
+  if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined, begin, end);
+  if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined, begin, end);
+  if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined, begin, end);
+}
+
+void check_gradient_degree(int degree) {
+  if (degree < 1 || degree > 3) throw std::invalid_argument("least-squares gradient: the degree must be 1, 2 or 3");
+}
+
 // The particles whose batched fit was not determined: fitted one by one,
 // from the requested degree down to the highest one the neighbourhood
 // supports.
@@ -327,18 +338,16 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
   g.gz.resize(pairs);
   g.fit_fallbacks = 0;
   std::vector<std::size_t> undetermined;
-  if (degree < 1 || degree > 3) throw std::invalid_argument("least-squares gradient: the degree must be 1, 2 or 3");
+  check_gradient_degree(degree);
   with_instruction_set(set, [&] {
-    if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined, 0, p.owned);
-    if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined, 0, p.owned);
-    if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined, 0, p.owned);
+    batched_gradient_weights_of(degree, p, radius, smoothing_length, g, undetermined, 0, p.owned);
   });
   fall_back(p, radius, smoothing_length, degree, g, undetermined);
 }
 
 void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
                                double radius, double smoothing_length, int degree, PairGeometry& g) {
-  if (degree < 1 || degree > 3) throw std::invalid_argument("least-squares gradient: the degree must be 1, 2 or 3");
+  check_gradient_degree(degree);
   start_pair_pass<false>(p, list, g, nullptr);
   for (auto* weights : {&g.gx, &g.gy, &g.gz}) {
     weights->clear();
@@ -352,9 +361,7 @@ void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, co
       pair_pass_over<false>(p, list, kernel, radius, g, nullptr, begin, end);
       // Every entry is written: a fit's weights, or fall_back()'s.
       for (auto* weights : {&g.gx, &g.gy, &g.gz}) weights->resize(g.pairs());
-      if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined, begin, end);
-      if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined, begin, end);
-      if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined, begin, end);
+      batched_gradient_weights_of(degree, p, radius, smoothing_length, g, undetermined, begin, end);
     }
   });
   fall_back(p, radius, smoothing_length, degree, g, undetermined);
