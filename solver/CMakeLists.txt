@@ -11,6 +11,7 @@ add_library(sphsw_solver STATIC
   instruction_set.cpp
   pair_interactions.cpp
   particle_motion.cpp
+  signal_speed.cpp
   mls_reconstruction.cpp
   remapping.cpp
   mass_fit.cpp

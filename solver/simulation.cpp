@@ -4,6 +4,7 @@
 #include "solver/neighbour_grid.hpp"
 #include "solver/remapping.hpp"
 #include "solver/run_settings.hpp"
+#include "solver/signal_speed.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -342,12 +343,9 @@ ParticleSnapshot Simulation::snapshot(int root) const {
 }
 
 double Simulation::stable_time_step() const {
-  double fastest = 0;
   // Advection only: no gravity waves, the wind alone sets the step (and at
   // most cfl days, should the wind vanish).
-  const double wave = terms_.momentum ? gravity_ : 0.0;
-  for (std::size_t i = 0; i < p_.owned; ++i)
-    fastest = std::max(fastest, std::sqrt(wave * std::max(p_.h[i], 0.0)) + p_.velocity(i).norm());
+  double fastest = fastest_signal_speed(p_, terms_.momentum ? gravity_ : 0.0);
   if (!terms_.momentum) fastest = std::max(fastest, H_ / earth::day);
   MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
   return settings_.cfl * H_ / fastest;
@@ -701,9 +699,7 @@ void Simulation::step(double dt, bool want_vorticity) {
     disorder_step_ = want_vorticity ? steps_ : -1;
     remap(want_vorticity);
   }
-  double fastest = 0;
-  for (std::size_t i = 0; i < p_.owned; ++i)
-    fastest = std::max(fastest, std::sqrt(gravity_ * std::max(p_.h[i], 0.0)) + p_.velocity(i).norm());
+  double fastest = fastest_signal_speed(p_, gravity_);
   MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
   last_cfl_ = dt * fastest / H_;
 }

@@ -1,8 +1,12 @@
 #include "solver/stability_check.hpp"
 
+#include "solver/instruction_set.hpp"
+#include "solver/simd_lanes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -29,6 +33,51 @@ struct Candidate {
 const char* const quantity_names[] = {"position x", "position y", "position z", "velocity u", "velocity v",
                                       "velocity w", "depth h",    "mass m",     "|X| - a [m]"};
 
+// The drift keeps |X| = a to round-off: 1e-9 relative (6 mm) is far above
+// that and far below any real displacement.
+constexpr double sphere_tolerance = 1e-9;
+
+// Whether some owned particle may fail a particle rule: a test on whole
+// vectors (the rules' own arithmetic, eight particles at a time), so that a
+// run that passes (every step of every sound run) does not pay for the
+// one-by-one search and its branches.
+bool some_particle_may_fail(const Particles& p, bool momentum, double a) {
+  const double* values[] = {p.x.data(), p.y.data(), p.z.data(), p.u.data(),
+                            p.v.data(), p.w.data(), p.h.data(), p.m.data()};
+  const std::size_t whole = p.owned / lane_count * lane_count;
+  bool may_fail = false;
+  with_instruction_set(instruction_set_in_use(), [&] {
+    // 0 in a lane whose particle passes, positive or NaN where it may fail.
+    // Sums and maxima, no selects: GCC 12 lowers a select on a comparison of
+    // these 512-bit vectors one lane at a time.
+    Lanes failing = broadcast(0.0);
+    const Lanes zero = broadcast(0.0);
+    const double least_depth = std::numeric_limits<double>::denorm_min(); // h > 0 <=> h >= this
+    for (std::size_t first = 0; first < whole; first += lane_count) {
+      Lanes v[8];
+      for (int k = 0; k < 8; ++k) std::memcpy(&v[k], values[k] + first, sizeof(Lanes)); // whole-vector loads
+      // v - v is 0 for a finite v and NaN otherwise.
+      Lanes lane = v[0] - v[0];
+      for (int k = 1; k < 8; ++k) lane += v[k] - v[k];
+      if (momentum) lane += lane_max(least_depth - v[6], zero);
+      // off - tol > 0 exactly when off > tol (the difference of two unequal
+      // doubles is never 0), and likewise -off - tol.
+      const Lanes off = lane_sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / a - 1;
+      lane += lane_max(lane_max(off - sphere_tolerance, -off - sphere_tolerance), zero);
+      failing += lane;
+    }
+    for (int l = 0; l < lane_count; ++l) may_fail = may_fail || failing[l] != 0.0;
+  });
+  for (std::size_t i = whole; i < p.owned; ++i) {
+    bool fine = true;
+    for (const double* v : values) fine = fine && v[i] - v[i] == 0.0;
+    if (momentum) fine = fine && p.h[i] > 0.0;
+    const double off = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]) / a - 1;
+    may_fail = may_fail || !(fine && off <= sphere_tolerance && off >= -sphere_tolerance);
+  }
+  return may_fail;
+}
+
 } // namespace
 
 std::optional<Instability> find_instability(const Simulation& sim) {
@@ -41,23 +90,26 @@ std::optional<Instability> find_instability(const Simulation& sim) {
     if (kind < mine.kind || (kind == mine.kind && id < mine.id)) mine = {kind, id, value, double(quantity),
                                                                         mine.fastest_id, mine.fastest};
   };
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const double values[] = {p.x[i], p.y[i], p.z[i], p.u[i], p.v[i], p.w[i], p.h[i], p.m[i]};
-    for (int k = 0; k < 8; ++k)
-      if (!std::isfinite(values[k])) offer(not_finite, i, k, values[k]);
-    if (momentum && !(p.h[i] > 0)) offer(depth_not_positive, i, 6, p.h[i]);
-    // The drift keeps |X| = a to round-off: 1e-9 relative (6 mm) is far
-    // above that and far below any real displacement.
-    const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
-    if (std::isfinite(r) && !(std::abs(r / a - 1) <= 1e-9)) offer(off_sphere, i, 8, r - a);
-    const double speed = std::sqrt(g * std::max(p.h[i], 0.0)) + p.velocity(i).norm();
-    if (speed > mine.fastest) {
-      mine.fastest = speed;
-      mine.fastest_id = static_cast<double>(p.id[i]);
+  const double courant = sim.last_cfl(), target = sim.settings().cfl;
+  // last_cfl is global: every rank takes the same branch.
+  const bool excess = momentum && sim.steps() > 0 && !(courant <= courant_growth_limit * target);
+  // One by one only to name a failing particle, or the fastest one (the
+  // Courant rule's report).
+  if (excess || some_particle_may_fail(p, momentum, a)) {
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      const double values[] = {p.x[i], p.y[i], p.z[i], p.u[i], p.v[i], p.w[i], p.h[i], p.m[i]};
+      for (int k = 0; k < 8; ++k)
+        if (!std::isfinite(values[k])) offer(not_finite, i, k, values[k]);
+      if (momentum && !(p.h[i] > 0)) offer(depth_not_positive, i, 6, p.h[i]);
+      const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
+      if (std::isfinite(r) && !(std::abs(r / a - 1) <= sphere_tolerance)) offer(off_sphere, i, 8, r - a);
+      const double speed = std::sqrt(g * std::max(p.h[i], 0.0)) + p.velocity(i).norm();
+      if (speed > mine.fastest) {
+        mine.fastest = speed;
+        mine.fastest_id = static_cast<double>(p.id[i]);
+      }
     }
   }
-  const double courant = sim.last_cfl(), target = sim.settings().cfl;
-  const bool excess = momentum && sim.steps() > 0 && !(courant <= courant_growth_limit * target);
   if (excess && mine.kind == none) mine.kind = courant_excess;
   // Every rank's candidate to every rank: the same choice everywhere.
   const int ranks = sim.ranks();
