@@ -28,8 +28,10 @@ double fastest_signal_speed(const Particles& p, double wave) {
     }
     for (int l = 0; l < lane_count; ++l) fastest = std::max(fastest, lanes_fastest[l]);
   });
-  for (std::size_t i = whole; i < p.owned; ++i)
-    fastest = std::max(fastest, std::sqrt(wave * std::max(h[i], 0.0)) + std::sqrt(u[i] * u[i] + v[i] * v[i] + w[i] * w[i]));
+  for (std::size_t i = whole; i < p.owned; ++i) {
+    const double speed = std::sqrt(wave * std::max(h[i], 0.0)) + std::sqrt(u[i] * u[i] + v[i] * v[i] + w[i] * w[i]);
+    fastest = std::max(fastest, speed);
+  }
   return fastest;
 }
 

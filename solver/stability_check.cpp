@@ -52,7 +52,10 @@ bool some_particle_may_fail(const Particles& p, bool momentum, double a) {
     // these 512-bit vectors one lane at a time.
     Lanes failing = broadcast(0.0);
     const Lanes zero = broadcast(0.0);
-    const double least_depth = std::numeric_limits<double>::denorm_min(); // h > 0 <=> h >= this
+    // Below the least normal double: h <= 0, or a subnormal depth, which
+    // only sends the check one by one (and passes there), so that a build
+    // flushing subnormals to zero cannot pass h = 0.
+    const double least_depth = std::numeric_limits<double>::min();
     for (std::size_t first = 0; first < whole; first += lane_count) {
       Lanes v[8];
       for (int k = 0; k < 8; ++k) std::memcpy(&v[k], values[k] + first, sizeof(Lanes)); // whole-vector loads

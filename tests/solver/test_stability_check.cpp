@@ -76,6 +76,12 @@ TEST(StabilityCheck, NamesTheDryParticleInEveryLane) {
       EXPECT_EQ(x->quantity, "depth h");
       EXPECT_EQ(x->rule, "must be > 0");
     }
+    // A subnormal depth is positive: the vector test defers it to the
+    // one-by-one search, which passes it.
+    const double kept = p.h[i];
+    p.h[i] = std::numeric_limits<double>::denorm_min();
+    EXPECT_FALSE(find_instability(run.sim).has_value()) << "particle " << i;
+    p.h[i] = kept;
   }
 }
 
