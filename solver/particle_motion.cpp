@@ -4,20 +4,33 @@
 #include "solver/small_angle_sine_cosine.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace sphsw {
 
 namespace {
 
 // Particles first .. first + lanes - 1 of an array as Lanes; the lanes past
-// the last particle hold 'pad'.
+// the last particle hold 'pad'. A whole batch is one vector load or store:
+// GCC turns the lane loop, whose count it cannot see, into a rep movs
+// (tens of cycles to start, each time), which was a third of the kick's
+// time.
 SPHSW_LANES_INLINE Lanes load(const double* a, std::size_t first, int lanes, double pad) {
-  Lanes r = broadcast(pad);
+  Lanes r;
+  if (lanes == lane_count) {
+    std::memcpy(&r, a + first, sizeof r);
+    return r;
+  }
+  r = broadcast(pad);
   for (int l = 0; l < lanes; ++l) r[l] = a[first + static_cast<std::size_t>(l)];
   return r;
 }
 
 SPHSW_LANES_INLINE void store(double* a, std::size_t first, int lanes, Lanes v) {
+  if (lanes == lane_count) {
+    std::memcpy(a + first, &v, sizeof v);
+    return;
+  }
   for (int l = 0; l < lanes; ++l) a[first + static_cast<std::size_t>(l)] = v[l];
 }
 
