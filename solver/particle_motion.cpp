@@ -4,35 +4,10 @@
 #include "solver/small_angle_sine_cosine.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 namespace sphsw {
 
 namespace {
-
-// Particles first .. first + lanes - 1 of an array as Lanes; the lanes past
-// the last particle hold 'pad'. A whole batch is one vector load or store:
-// GCC turns the lane loop, whose count it cannot see, into a rep movs
-// (tens of cycles to start, each time), which was a third of the kick's
-// time.
-SPHSW_LANES_INLINE Lanes load(const double* a, std::size_t first, int lanes, double pad) {
-  Lanes r;
-  if (lanes == lane_count) {
-    std::memcpy(&r, a + first, sizeof r);
-    return r;
-  }
-  r = broadcast(pad);
-  for (int l = 0; l < lanes; ++l) r[l] = a[first + static_cast<std::size_t>(l)];
-  return r;
-}
-
-SPHSW_LANES_INLINE void store(double* a, std::size_t first, int lanes, Lanes v) {
-  if (lanes == lane_count) {
-    std::memcpy(a + first, &v, sizeof v);
-    return;
-  }
-  for (int l = 0; l < lanes; ++l) a[first + static_cast<std::size_t>(l)] = v[l];
-}
 
 // cos and sin of eight angles: the series, and the library for any lane
 // beyond its bound (rare: the turns of a step are small).
@@ -53,8 +28,8 @@ void drift_on_great_circles(Particles& p, double dt, double radius) {
     for (std::size_t first = 0; first < p.owned; first += lane_count) {
       // Padding lanes: a particle at rest at (a, 0, 0).
       const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, p.owned - first));
-      const LaneComponents X{load(x, first, lanes, radius), load(y, first, lanes, 0.0), load(z, first, lanes, 0.0)};
-      const LaneComponents U{load(u, first, lanes, 0.0), load(v, first, lanes, 0.0), load(w, first, lanes, 0.0)};
+      const LaneComponents X{load_lanes(x, first, lanes, radius), load_lanes(y, first, lanes, 0.0), load_lanes(z, first, lanes, 0.0)};
+      const LaneComponents U{load_lanes(u, first, lanes, 0.0), load_lanes(v, first, lanes, 0.0), load_lanes(w, first, lanes, 0.0)};
       const Lanes speed = square_root(dot(U, U));
       Lanes sine, cosine;
       sine_cosine(speed * dt / radius, sine, cosine);
@@ -62,12 +37,12 @@ void drift_on_great_circles(Particles& p, double dt, double radius) {
       geodesic_drift(X_new, U_new, speed, cosine, sine, radius);
       // A particle at rest stays (e = u / 0 is undefined in its lane).
       const LaneMask moving = speed != 0.0;
-      store(x, first, lanes, moving ? X_new.x : X.x);
-      store(y, first, lanes, moving ? X_new.y : X.y);
-      store(z, first, lanes, moving ? X_new.z : X.z);
-      store(u, first, lanes, moving ? U_new.x : U.x);
-      store(v, first, lanes, moving ? U_new.y : U.y);
-      store(w, first, lanes, moving ? U_new.z : U.z);
+      store_lanes(x, first, lanes, moving ? X_new.x : X.x);
+      store_lanes(y, first, lanes, moving ? X_new.y : X.y);
+      store_lanes(z, first, lanes, moving ? X_new.z : X.z);
+      store_lanes(u, first, lanes, moving ? U_new.x : U.x);
+      store_lanes(v, first, lanes, moving ? U_new.y : U.y);
+      store_lanes(w, first, lanes, moving ? U_new.z : U.z);
     }
   });
 }
@@ -80,9 +55,9 @@ void kick_velocities(Particles& p, const std::vector<double>& ax, const std::vec
   with_instruction_set(instruction_set_in_use(), [&] {
     for (std::size_t first = 0; first < p.owned; first += lane_count) {
       const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, p.owned - first));
-      const LaneComponents n{load(x, first, lanes, radius) / radius, load(y, first, lanes, 0.0) / radius,
-                             load(z, first, lanes, 0.0) / radius};
-      LaneComponents U{load(u, first, lanes, 0.0), load(v, first, lanes, 0.0), load(w, first, lanes, 0.0)};
+      const LaneComponents n{load_lanes(x, first, lanes, radius) / radius, load_lanes(y, first, lanes, 0.0) / radius,
+                             load_lanes(z, first, lanes, 0.0) / radius};
+      LaneComponents U{load_lanes(u, first, lanes, 0.0), load_lanes(v, first, lanes, 0.0), load_lanes(w, first, lanes, 0.0)};
       const Lanes half_turn =
           coriolis ? -2.0 * (omega.x * n.x + omega.y * n.y + omega.z * n.z) * 0.5 * dt : broadcast(0.0);
       Lanes sine, cosine;
@@ -91,15 +66,15 @@ void kick_velocities(Particles& p, const std::vector<double>& ax, const std::vec
       const LaneMask turning = half_turn != 0.0;
       const LaneComponents turned = rotate_about_normal(U, n, cosine, sine);
       U = {turning ? turned.x : U.x, turning ? turned.y : U.y, turning ? turned.z : U.z};
-      U = {U.x + dt * load(ax.data(), first, lanes, 0.0), U.y + dt * load(ay.data(), first, lanes, 0.0),
-           U.z + dt * load(az.data(), first, lanes, 0.0)};
+      U = {U.x + dt * load_lanes(ax.data(), first, lanes, 0.0), U.y + dt * load_lanes(ay.data(), first, lanes, 0.0),
+           U.z + dt * load_lanes(az.data(), first, lanes, 0.0)};
       const LaneComponents turned_again = rotate_about_normal(U, n, cosine, sine);
       U = {turning ? turned_again.x : U.x, turning ? turned_again.y : U.y, turning ? turned_again.z : U.z};
       // Tangent to round-off.
       const Lanes along = dot(U, n);
-      store(u, first, lanes, U.x - along * n.x);
-      store(v, first, lanes, U.y - along * n.y);
-      store(w, first, lanes, U.z - along * n.z);
+      store_lanes(u, first, lanes, U.x - along * n.x);
+      store_lanes(v, first, lanes, U.y - along * n.y);
+      store_lanes(w, first, lanes, U.z - along * n.z);
     }
   });
 }

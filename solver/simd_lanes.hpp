@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 // Lanes never cross a call (everything on them is inlined), so GCC's note
@@ -47,6 +48,30 @@ private:
 #define SPHSW_LANES_INLINE [[gnu::always_inline]] inline
 
 SPHSW_LANES_INLINE Lanes broadcast(double v) { return Lanes{v, v, v, v, v, v, v, v}; }
+
+// Elements first .. first + lanes - 1 of an array as Lanes (lanes <= 8, less
+// only for the last batch of a loop over particles); the lanes past them
+// hold 'pad'. A whole batch is one vector load or store: GCC turns the lane
+// loop, whose count it cannot see, into a rep movs (tens of cycles to
+// start, each time), which was a third of the kick's time.
+SPHSW_LANES_INLINE Lanes load_lanes(const double* a, std::size_t first, int lanes, double pad) {
+  Lanes r;
+  if (lanes == lane_count) {
+    std::memcpy(&r, a + first, sizeof r);
+    return r;
+  }
+  r = broadcast(pad);
+  for (int l = 0; l < lanes; ++l) r[l] = a[first + static_cast<std::size_t>(l)];
+  return r;
+}
+
+SPHSW_LANES_INLINE void store_lanes(double* a, std::size_t first, int lanes, Lanes v) {
+  if (lanes == lane_count) {
+    std::memcpy(a + first, &v, sizeof v);
+    return;
+  }
+  for (int l = 0; l < lanes; ++l) a[first + static_cast<std::size_t>(l)] = v[l];
+}
 
 SPHSW_LANES_INLINE Lanes lane_sqrt(Lanes v) {
   Lanes r;

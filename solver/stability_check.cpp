@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -44,7 +43,9 @@ constexpr double sphere_tolerance = 1e-9;
 bool some_particle_may_fail(const Particles& p, bool momentum, double a) {
   const double* values[] = {p.x.data(), p.y.data(), p.z.data(), p.u.data(),
                             p.v.data(), p.w.data(), p.h.data(), p.m.data()};
-  const std::size_t whole = p.owned / lane_count * lane_count;
+  // Padding lanes: a particle that passes every rule, at rest at (a, 0, 0)
+  // with depth 1 and no mass.
+  const double pad[] = {a, 0, 0, 0, 0, 0, 1, 0};
   bool may_fail = false;
   with_instruction_set(instruction_set_in_use(), [&] {
     // 0 in a lane whose particle passes, positive or NaN where it may fail.
@@ -56,9 +57,9 @@ bool some_particle_may_fail(const Particles& p, bool momentum, double a) {
     // only sends the check one by one (and passes there), so that a build
     // flushing subnormals to zero cannot pass h = 0.
     const double least_depth = std::numeric_limits<double>::min();
-    for (std::size_t first = 0; first < whole; first += lane_count) {
+    auto failing_in = [&](std::size_t first, int lanes) {
       Lanes v[8];
-      for (int k = 0; k < 8; ++k) std::memcpy(&v[k], values[k] + first, sizeof(Lanes)); // whole-vector loads
+      for (int k = 0; k < 8; ++k) v[k] = load_lanes(values[k], first, lanes, pad[k]);
       // v - v is 0 for a finite v and NaN otherwise.
       Lanes lane = v[0] - v[0];
       for (int k = 1; k < 8; ++k) lane += v[k] - v[k];
@@ -66,18 +67,15 @@ bool some_particle_may_fail(const Particles& p, bool momentum, double a) {
       // off - tol > 0 exactly when off > tol (the difference of two unequal
       // doubles is never 0), and likewise -off - tol.
       const Lanes off = lane_sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / a - 1;
-      lane += lane_max(lane_max(off - sphere_tolerance, -off - sphere_tolerance), zero);
-      failing += lane;
-    }
+      return lane + lane_max(lane_max(off - sphere_tolerance, -off - sphere_tolerance), zero);
+    };
+    // Whole batches with the batch size a constant (whole-vector loads, no
+    // branch), then the last few.
+    const std::size_t whole = p.owned / lane_count * lane_count;
+    for (std::size_t first = 0; first < whole; first += lane_count) failing += failing_in(first, lane_count);
+    if (whole < p.owned) failing += failing_in(whole, static_cast<int>(p.owned - whole));
     for (int l = 0; l < lane_count; ++l) may_fail = may_fail || failing[l] != 0.0;
   });
-  for (std::size_t i = whole; i < p.owned; ++i) {
-    bool fine = true;
-    for (const double* v : values) fine = fine && v[i] - v[i] == 0.0;
-    if (momentum) fine = fine && p.h[i] > 0.0;
-    const double off = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]) / a - 1;
-    may_fail = may_fail || !(fine && off <= sphere_tolerance && off >= -sphere_tolerance);
-  }
   return may_fail;
 }
 
