@@ -4,7 +4,15 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <cstdlib>
+
 int main(int argc, char** argv) {
+  // As sphsw's main (solver/cli/main.cpp): started without mpiexec, as
+  // ctest starts each test, Open MPI 4 forks a helper daemon in MPI_Init for
+  // an MPI_Comm_spawn no test makes; one such fork failed in a CI run
+  // ("Unable to start a daemon on the local node") and took its test with
+  // it. Under mpiexec the parameter is not read.
+  setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
   MPI_Init(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);
   int rank = 0;
