@@ -53,6 +53,19 @@ template <bool Full> struct PairTerms {
   }
 };
 
+// div_s u_i = sum_j g_ij . (u_j - u_i) for owned i = begin .. end - 1.
+void divergence_over(const Particles& p, const PairGeometry& g, std::size_t begin, std::size_t end,
+                     double* divergence) {
+  for (std::size_t i = begin; i < end; ++i) {
+    double sum = 0;
+    for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
+      const std::size_t j = g.index[k];
+      sum += g.gx[k] * (p.u[j] - p.u[i]) + g.gy[k] * (p.v[j] - p.v[i]) + g.gz[k] * (p.w[j] - p.w[i]);
+    }
+    divergence[i] = sum;
+  }
+}
+
 // Empties g for a pass over the owned particles.
 template <bool Full>
 void start_pair_pass(const Particles& p, const NeighbourList& list, PairGeometry& g, std::vector<double>* depth) {
@@ -161,20 +174,24 @@ void complete_pair_geometry(const Particles& p, const SphericalKernel& kernel, d
   const double inv_a = 1.0 / radius;
   std::vector<double> chord2, w;
   PairTerms<true> terms;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
-    const std::size_t begin = g.start[i], n = g.start[i + 1] - begin;
-    chord2.resize(n);
-    w.resize(n);
-    double farthest2 = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t j = g.index[begin + k];
-      const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
-      chord2[k] = dx * dx + dy * dy + dz * dz;
-      farthest2 = std::max(farthest2, chord2[k]);
+  // On the instruction set in use, as the depth pass (its loops are element
+  // by element: the same bits): a diagnostic step completes every pair.
+  with_instruction_set(instruction_set_in_use(), [&] {
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      const double xi = p.x[i] * inv_a, yi = p.y[i] * inv_a, zi = p.z[i] * inv_a;
+      const std::size_t begin = g.start[i], n = g.start[i + 1] - begin;
+      chord2.resize(n);
+      w.resize(n);
+      double farthest2 = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t j = g.index[begin + k];
+        const double dx = xi - p.x[j] * inv_a, dy = yi - p.y[j] * inv_a, dz = zi - p.z[j] * inv_a;
+        chord2[k] = dx * dx + dy * dy + dz * dz;
+        farthest2 = std::max(farthest2, chord2[k]);
+      }
+      terms.compute(chord2.data(), n, farthest2, radius, kernel, w.data(), &g.cos_angle[begin], &g.dw_over_sin[begin]);
     }
-    terms.compute(chord2.data(), n, farthest2, radius, kernel, w.data(), &g.cos_angle[begin], &g.dw_over_sin[begin]);
-  }
+  });
 }
 
 namespace {
@@ -346,7 +363,9 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
 }
 
 void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
-                               double radius, double smoothing_length, int degree, PairGeometry& g) {
+                               double radius, double smoothing_length, int degree, PairGeometry& g,
+                               std::vector<double>* divergence) {
+  if (divergence) divergence->resize(p.owned);
   check_gradient_degree(degree);
   start_pair_pass<false>(p, list, g, nullptr);
   for (auto* weights : {&g.gx, &g.gy, &g.gz}) {
@@ -362,9 +381,12 @@ void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, co
       // Every entry is written: a fit's weights, or fall_back()'s.
       for (auto* weights : {&g.gx, &g.gy, &g.gz}) weights->resize(g.pairs());
       batched_gradient_weights_of(degree, p, radius, smoothing_length, g, undetermined, begin, end);
+      if (divergence) divergence_over(p, g, begin, end, divergence->data());
     }
   });
   fall_back(p, radius, smoothing_length, degree, g, undetermined);
+  if (divergence)
+    for (std::size_t i : undetermined) divergence_over(p, g, i, i + 1, divergence->data());
 }
 
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
@@ -373,15 +395,8 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
 }
 
 void surface_divergence(const Particles& p, const PairGeometry& g, std::vector<double>& divergence) {
-  divergence.assign(p.owned, 0.0);
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    double sum = 0;
-    for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) {
-      const std::size_t j = g.index[k];
-      sum += g.gx[k] * (p.u[j] - p.u[i]) + g.gy[k] * (p.v[j] - p.v[i]) + g.gz[k] * (p.w[j] - p.w[i]);
-    }
-    divergence[i] = sum;
-  }
+  divergence.resize(p.owned);
+  divergence_over(p, g, 0, p.owned, divergence.data());
 }
 
 std::size_t twice_at_particles(const Particles& p, const PairGeometry& g, double self_weight, double radius,

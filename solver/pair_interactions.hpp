@@ -77,9 +77,13 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
 // one sweep: chunk by chunk of the owned particles, so that each chunk's
 // pairs and W_ij are fitted while they are in cache (written by the one and
 // read back by the other they came from memory: a fifth of the fit's time).
-// On the instruction set in use.
+// On the instruction set in use. With 'divergence', also
+// surface_divergence() of the velocities over the new weights, to the bit,
+// each chunk's while its weights are in cache (a pass over the weights from
+// memory saved: the continuity depth's second half step reads it).
 void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
-                               double radius, double smoothing_length, int degree, PairGeometry& geometry);
+                               double radius, double smoothing_length, int degree, PairGeometry& geometry,
+                               std::vector<double>* divergence = nullptr);
 
 // Surface divergence of the velocity at the owned particles by the
 // least-squares weights: div_s u_i = sum_j g_ij . (u_j - u_i), the trace of

@@ -361,13 +361,20 @@ void Simulation::order_by_cell(const std::vector<Vec3>& points) {
   p_.permute(order);
 }
 
-void Simulation::update_pairs(bool want_vorticity) {
+bool Simulation::update_pairs(bool want_vorticity, std::vector<double>* divergence) {
   const SchemeOptions& scheme = settings_.scheme;
   const bool continuity = scheme.depth == DepthEquation::continuity;
   const bool least_squares = scheme.gradient == PressureGradient::least_squares;
   const bool viscous = scheme.viscosity_alpha > 0 || scheme.viscosity_beta > 0;
   const bool contact = scheme.contact_radius * spacing_ > 0 && scheme.contact_strength > 0;
-  const bool weights_only = continuity && least_squares && !want_vorticity && !viscous && !contact;
+  // The default scheme's passes read W_ij and g_ij alone (the fit, the
+  // divergence and the force); a diagnostic step's disorder measures also
+  // read c_ij and q_ij, added after the sweep (complete_pair_geometry(),
+  // summation_depth()'s values). The full depth pass and the fit apart made
+  // a diagnostic step's pairs cost 1.55 sweeps, the sweep and the
+  // completion 1.3 (perf shares, W6 N = 40962).
+  const bool weights_only = continuity && least_squares && !viscous && !contact;
+  const bool want_complete = !weights_only || want_vorticity;
   // With the continuity depth the pair geometry and g_ij depend on the
   // positions alone (the depth sum is not read): at a remembered
   // configuration (the reference set, which every remap restores: the same
@@ -379,9 +386,9 @@ void Simulation::update_pairs(bool want_vorticity) {
   const bool at_reference = continuity && configuration != 0 && list_.at_build_positions(p_);
   use_reference_pairs_ = at_reference;
   if (at_reference && reference_pairs_configuration_ == configuration &&
-      (weights_only || reference_pairs_.complete())) {
+      (!want_complete || reference_pairs_.complete())) {
     gradient_fallbacks_ += reference_pairs_.fit_fallbacks; // counted as if fitted again
-    return;
+    return false;
   }
   PairGeometry& g = at_reference ? reference_pairs_ : geometry_;
   // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error from
@@ -391,17 +398,19 @@ void Simulation::update_pairs(bool want_vorticity) {
     // What pair_forces() then reads (its least-squares loop) and the fit
     // needs: the pairs and W_ij, no depth sum, c_ij or q_ij; the fit's
     // g_ij in the same sweep.
-    pair_and_gradient_weights(p_, pair_list(), *kernel_, radius_, H_, gradient_degree, g);
+    pair_and_gradient_weights(p_, pair_list(), *kernel_, radius_, H_, gradient_degree, g, divergence);
+    if (want_complete) complete_pair_geometry(p_, *kernel_, radius_, g);
   } else {
     summation_depth(p_, pair_list(), *kernel_, radius_, g, continuity ? summed_depth_ : p_.h);
     if (least_squares) least_squares_gradient_weights(p_, radius_, H_, gradient_degree, g);
   }
   if (least_squares) gradient_fallbacks_ += g.fit_fallbacks;
   if (at_reference) reference_pairs_configuration_ = configuration;
+  return weights_only && divergence;
 }
 
-void Simulation::carry_depth(double dt, double t, bool source_first) {
-  surface_divergence(p_, pairs(), divergence_);
+void Simulation::carry_depth(double dt, double t, bool source_first, bool divergence_known) {
+  if (!divergence_known) surface_divergence(p_, pairs(), divergence_);
   if (!terms_.forcing) {
     for (std::size_t i = 0; i < p_.owned; ++i) p_.h[i] *= std::exp(-divergence_[i] * dt);
     return;
@@ -684,8 +693,10 @@ void Simulation::step(double dt, bool want_vorticity) {
       if (use_near_) near_.build_within(list_, p_, kernel_->support(), skin, radius_);
     }
   }
-  update_pairs(want_vorticity);
-  if (continuity) carry_depth(0.5 * dt, t_next, true);
+  // The second half's divergence in the sweep, each chunk's while its
+  // weights are in cache.
+  const bool divergence_known = update_pairs(want_vorticity, continuity ? &divergence_ : nullptr);
+  if (continuity) carry_depth(0.5 * dt, t_next, true, divergence_known);
   evaluate_forces(want_vorticity, t_next);
   kick(0.5 * dt);
   time_ += dt;

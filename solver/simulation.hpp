@@ -166,9 +166,12 @@ private:
   // The pair geometry of the current positions (and the summation depth,
   // or for the continuity depth only the kernel sums), and the least-squares
   // gradient weights when the scheme uses them. The default scheme's steps
-  // that want no vorticity (between outputs) get the pairs and W_ij alone
-  // (pair_weights()): nothing else of the geometry is read then.
-  void update_pairs(bool want_vorticity);
+  // get the pairs, W_ij and g_ij of one sweep (pair_and_gradient_weights()),
+  // a diagnostic step's completed with c_ij and q_ij. With 'divergence' the
+  // sweep also gives div_s u of the current velocities there
+  // (surface_divergence()'s bits) and update_pairs() returns true; false if
+  // it has not (pairs remembered, or not swept).
+  bool update_pairs(bool want_vorticity, std::vector<double>* divergence = nullptr);
   // Forces of the current pairs at time t (the time of the current
   // positions; a forced case's momentum source is taken there); refreshes
   // the ghosts' depths first.
@@ -180,8 +183,8 @@ private:
   // the current velocities at the current pairs (owned particles). A forced
   // case adds dt S(t, X_i), after the decay on the first half step
   // (source_first false) and before it on the second (source_first true):
-  // see step().
-  void carry_depth(double dt, double t, bool source_first);
+  // see step(). 'divergence_known': divergence_ holds div_s u already.
+  void carry_depth(double dt, double t, bool source_first, bool divergence_known = false);
   void remap(bool want_vorticity);
   // A forced case's sources F and S at the owned particles at time t
   // (Case::forcing()). A step wants them at (x^(n+1), t^(n+1)) three times:

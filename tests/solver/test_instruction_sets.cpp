@@ -211,13 +211,28 @@ TEST(PairWeights, WithTheGradientWeightsInOneSweepAreTheTwoPasses) {
   // chunk (256 particles): the pairs, W_ij, g_ij and the fallback count must
   // be the two passes' to the bit. N = 2562 with a support of 2 H (eleven
   // chunks, the last of two particles) and of 1.2 H (many fits falling back
-  // to a lower degree, so that the fallbacks' weights are placed too).
+  // to a lower degree, so that the fallbacks' weights are placed too). With
+  // a divergence asked for, the sweep's (chunk by chunk, and again for the
+  // particles that fell back) must be surface_divergence()'s over the two
+  // passes' weights, to the bit.
   for (double support : {2.0, 1.2}) {
-    const Arrangement s = disordered_set(2562, support);
+    Arrangement s = disordered_set(2562, support);
+    for (std::size_t i = 0; i < s.p.size(); ++i) {
+      // A rotation about a tilted axis plus a rotation about z: not
+      // divergence-free in Cartesian components alone, and tangent.
+      const Vec3 X = s.p.position(i) / a, U = Vec3(0.3, -0.2, 1.0).cross(X) * 20.0 + Vec3(X.z() * X.x(), 0, 0) * 5.0;
+      s.p.set_velocity(i, tangent_part(U, X));
+    }
     PairGeometry two, one;
     pair_weights(s.p, s.list, *s.kernel, a, two);
     least_squares_gradient_weights(s.p, a, s.H, 3, two);
-    pair_and_gradient_weights(s.p, s.list, *s.kernel, a, s.H, 3, one);
+    std::vector<double> divergence, swept_divergence;
+    surface_divergence(s.p, two, divergence);
+    pair_and_gradient_weights(s.p, s.list, *s.kernel, a, s.H, 3, one, &swept_divergence);
+    EXPECT_TRUE(same_bits(swept_divergence, divergence)) << support;
+    std::size_t nonzero = 0;
+    for (double d : divergence) nonzero += d != 0;
+    EXPECT_GT(nonzero, s.p.owned / 2) << support; // a flow with a divergence
     EXPECT_TRUE(same_bits(one.start, two.start) && same_bits(one.index, two.index)) << support;
     EXPECT_TRUE(same_bits(one.w, two.w)) << support;
     EXPECT_TRUE(same_bits(one.gx, two.gx) && same_bits(one.gy, two.gy) && same_bits(one.gz, two.gz)) << support;
