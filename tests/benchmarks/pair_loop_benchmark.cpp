@@ -14,9 +14,10 @@
 //   lsq       least_squares_gradient_weights, cubic: per particle the
 //             normal matrix over its pairs, its factorisation, the weights;
 //   sweep     pair_and_gradient_weights: weights and lsq in one sweep,
-//             chunk by chunk (what the default scheme's steps between
-//             outputs run);
-//   div       surface_divergence (two per step: the depth's half steps);
+//             chunk by chunk (what the default scheme's steps run; theirs
+//             gives the second half step's divergence too, not timed here);
+//   div       surface_divergence (the depth's first half step; the second
+//             half's is computed in the step's sweep);
 //   force     pair_forces, least-squares gradient (the default);
 // and step = Simulation::step, remaps (one per remap_every steps) included.
 #include "cases/registry.hpp"
