@@ -218,8 +218,9 @@ TEST(PairWeights, WithTheGradientWeightsInOneSweepAreTheTwoPasses) {
   for (double support : {2.0, 1.2}) {
     Arrangement s = disordered_set(2562, support);
     for (std::size_t i = 0; i < s.p.size(); ++i) {
-      // A rotation about a tilted axis plus a rotation about z: not
-      // divergence-free in Cartesian components alone, and tangent.
+      // A solid-body rotation about a tilted axis (no divergence) plus the
+      // tangent part of an x-directed flow growing with z x (one), so that
+      // the divergences are not round-off about zero.
       const Vec3 X = s.p.position(i) / a, U = Vec3(0.3, -0.2, 1.0).cross(X) * 20.0 + Vec3(X.z() * X.x(), 0, 0) * 5.0;
       s.p.set_velocity(i, tangent_part(U, X));
     }
@@ -230,9 +231,11 @@ TEST(PairWeights, WithTheGradientWeightsInOneSweepAreTheTwoPasses) {
     surface_divergence(s.p, two, divergence);
     pair_and_gradient_weights(s.p, s.list, *s.kernel, a, s.H, 3, one, &swept_divergence);
     EXPECT_TRUE(same_bits(swept_divergence, divergence)) << support;
-    std::size_t nonzero = 0;
-    for (double d : divergence) nonzero += d != 0;
-    EXPECT_GT(nonzero, s.p.owned / 2) << support; // a flow with a divergence
+    // The flow's divergence is of order 5 m/s / a = 8e-7 1/s; the rotation's
+    // round-off about 1e-20.
+    std::size_t diverging = 0;
+    for (double d : divergence) diverging += std::abs(d) > 1e-9;
+    EXPECT_GT(diverging, s.p.owned / 2) << support;
     EXPECT_TRUE(same_bits(one.start, two.start) && same_bits(one.index, two.index)) << support;
     EXPECT_TRUE(same_bits(one.w, two.w)) << support;
     EXPECT_TRUE(same_bits(one.gx, two.gx) && same_bits(one.gy, two.gy) && same_bits(one.gz, two.gz)) << support;
