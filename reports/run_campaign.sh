@@ -5,7 +5,7 @@
 # first output day, plus the spectral model at T42; about a minute on 2
 # cores) and writes the report reports/<tier>-<commit>/index.{md,html} with
 # metrics.json and metrics.csv. Runs go to runs/<commit>/ and are reused when
-# present. Other tiers: SPHSW_TIER=standard (100 s measured on 2 idle cores on dcce496, 2026-12-24; 126 s on 4e2a48e, 134-227 s on earlier commits and days) or
+# present. Other tiers: SPHSW_TIER=standard (96 s measured on 2 idle cores on 7901118, 2026-12-24, 100 s on dcce496; 126 s on 4e2a48e, 134-227 s on earlier commits and days) or
 # full; extra arguments go to the campaign (e.g. --force, --jobs 1).
 # Exit status: the campaign's (0 when no case FAILs or fails to run).
 set -euo pipefail
