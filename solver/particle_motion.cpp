@@ -28,8 +28,10 @@ void drift_on_great_circles(Particles& p, double dt, double radius) {
     for (std::size_t first = 0; first < p.owned; first += lane_count) {
       // Padding lanes: a particle at rest at (a, 0, 0).
       const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, p.owned - first));
-      const LaneComponents X{load_lanes(x, first, lanes, radius), load_lanes(y, first, lanes, 0.0), load_lanes(z, first, lanes, 0.0)};
-      const LaneComponents U{load_lanes(u, first, lanes, 0.0), load_lanes(v, first, lanes, 0.0), load_lanes(w, first, lanes, 0.0)};
+      const LaneComponents X{load_lanes(x, first, lanes, radius), load_lanes(y, first, lanes, 0.0),
+                             load_lanes(z, first, lanes, 0.0)};
+      const LaneComponents U{load_lanes(u, first, lanes, 0.0), load_lanes(v, first, lanes, 0.0),
+                             load_lanes(w, first, lanes, 0.0)};
       const Lanes speed = square_root(dot(U, U));
       Lanes sine, cosine;
       sine_cosine(speed * dt / radius, sine, cosine);
@@ -57,7 +59,8 @@ void kick_velocities(Particles& p, const std::vector<double>& ax, const std::vec
       const int lanes = static_cast<int>(std::min<std::size_t>(lane_count, p.owned - first));
       const LaneComponents n{load_lanes(x, first, lanes, radius) / radius, load_lanes(y, first, lanes, 0.0) / radius,
                              load_lanes(z, first, lanes, 0.0) / radius};
-      LaneComponents U{load_lanes(u, first, lanes, 0.0), load_lanes(v, first, lanes, 0.0), load_lanes(w, first, lanes, 0.0)};
+      LaneComponents U{load_lanes(u, first, lanes, 0.0), load_lanes(v, first, lanes, 0.0),
+                       load_lanes(w, first, lanes, 0.0)};
       const Lanes half_turn =
           coriolis ? -2.0 * (omega.x * n.x + omega.y * n.y + omega.z * n.z) * 0.5 * dt : broadcast(0.0);
       Lanes sine, cosine;

@@ -396,8 +396,8 @@ bool Simulation::update_pairs(bool want_vorticity, std::vector<double>* divergen
   constexpr int gradient_degree = 3;
   if (weights_only) {
     // What pair_forces() then reads (its least-squares loop) and the fit
-    // needs: the pairs and W_ij, no depth sum, c_ij or q_ij; the fit's
-    // g_ij in the same sweep.
+    // needs: the pairs and W_ij, no depth sum; the fit's g_ij in the same
+    // sweep; c_ij and q_ij only for a diagnostic step.
     pair_and_gradient_weights(p_, pair_list(), *kernel_, radius_, H_, gradient_degree, g, divergence);
     if (want_complete) complete_pair_geometry(p_, *kernel_, radius_, g);
   } else {
