@@ -19,7 +19,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # docs/performance.md). Results are unchanged: IEEE sqrt is exact either way.
 add_compile_options(-fno-math-errno)
 # No fused multiply-adds: the pair passes are compiled for several
-# instruction sets and chosen at run time (solver/instruction_set.hpp), and
+# instruction sets and chosen at run time (solver/base/instruction_set.hpp), and
 # give the same results on each only if no set contracts a * b + c into one
 # rounding. The baseline (SSE2) has no FMA, so its results are unchanged.
 add_compile_options(-ffp-contract=off)
@@ -45,7 +45,7 @@ add_custom_target(build_info ALL
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
           -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DVERSION=${PROJECT_VERSION}
           "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}"
-          -P ${CMAKE_SOURCE_DIR}/reference/format/build_info.cmake
+          -P ${CMAKE_SOURCE_DIR}/solver/file_contract/build_info.cmake
   BYPRODUCTS ${SPHSW_GENERATED}/build_info.hpp ${SPHSW_GENERATED}/validate_build_info.py
   COMMENT "Recording git commit for provenance")
 

@@ -104,7 +104,7 @@ struct CatalogEntry {
   CatalogThresholds thresholds;
   // Solver settings the case is to be run with where they differ from the
   // solver's defaults (e.g. W1's eta), by option name without the dashes;
-  // the solver applies them (solver/run_settings.hpp).
+  // the solver applies them (solver/run/run_settings.hpp).
   std::map<std::string, SettingValue> solver_options;
   CatalogSpectral spectral;
 

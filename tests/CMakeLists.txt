@@ -77,3 +77,12 @@ add_test(NAME cli_bad_input
 set_tests_properties(cli_bad_input PROPERTIES
                      ENVIRONMENT "SPHSW=$<TARGET_FILE:sphsw>;SPHSW_SPECTRAL=$<TARGET_FILE:sphsw-spectral>;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
                      TIMEOUT 900 LABELS slow)
+
+# The solver's folders are floors (solver/CMakeLists.txt): no #include
+# upwards, no loose file; and the check itself (tests/structure).
+add_test(NAME solver_floors
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_solver_floors.py ${PROJECT_SOURCE_DIR}
+                 ${SPHSW_SOLVER_FLOORS})
+add_test(NAME solver_floors_check
+         COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/structure)
+set_tests_properties(solver_floors solver_floors_check PROPERTIES LABELS unit)

@@ -3,7 +3,7 @@
 # T213, vectorised, with its own FFTs; it runs its loops with OpenMP.
 pkg_check_modules(SHARP REQUIRED IMPORTED_TARGET libsharp)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-# sphsw_format's provenance.cpp includes <mpi.h> from C++, which pulls in
+# sphsw_file_contract's provenance.cpp includes <mpi.h> from C++, which pulls in
 # Open MPI's C++ bindings; they need the C++ MPI library at link time.
 find_package(MPI REQUIRED COMPONENTS CXX)
 # Debian's libsharp.pc gives no include path; the headers sit in libsharp/.
@@ -22,7 +22,7 @@ add_library(sphsw_spectral STATIC
 # The case catalog's headers only (included as "cases/..."): executables link
 # the sphsw_cases objects themselves so that every case's registrar is kept.
 target_include_directories(sphsw_spectral PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${SHARP_INCLUDE_DIR})
-target_link_libraries(sphsw_spectral PUBLIC sphsw_format PkgConfig::SHARP Eigen3::Eigen MPI::MPI_CXX)
+target_link_libraries(sphsw_spectral PUBLIC sphsw_file_contract PkgConfig::SHARP Eigen3::Eigen MPI::MPI_CXX)
 
 add_executable(sphsw-spectral main.cpp)
 target_link_libraries(sphsw-spectral PRIVATE sphsw_spectral sphsw_cases CLI11::CLI11 OpenMP::OpenMP_CXX)

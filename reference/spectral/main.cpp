@@ -6,9 +6,9 @@
 // the case has topography) on the 1-degree grid at the output days. It runs
 // the cases whose catalog entry has a [spectral] table, with the default
 // dissipation that table names.
-#include "reference/format/field_file.hpp"
-#include "reference/format/provenance.hpp"
-#include "reference/format/run_attributes.hpp"
+#include "solver/file_contract/field_file.hpp"
+#include "solver/file_contract/provenance.hpp"
+#include "solver/file_contract/run_attributes.hpp"
 #include "cases/registry.hpp"
 #include "reference/spectral/spectral_model.hpp"
 

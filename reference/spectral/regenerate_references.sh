@@ -5,7 +5,7 @@
 # Run it from the repository root with relative paths, so that the files'
 # command_line and history name paths relative to it. The stored T213 and
 # T256 files of before issue 14 had their metadata upgraded instead
-# (reference/format/upgrade_metadata.py, values unchanged).
+# (reference/upgrade_metadata.py, values unchanged).
 set -eu
 bin="$1/reference/spectral/sphsw-spectral"
 out="${2:-$(dirname "$0")/../data}"

@@ -4,7 +4,7 @@
 // (value index = ring offset + longitude index), in the ring order given.
 #pragma once
 
-#include "reference/format/lat_lon_grid.hpp"
+#include "solver/file_contract/lat_lon_grid.hpp"
 
 #include <cstddef>
 #include <vector>

@@ -9,7 +9,7 @@
 #include "reference/spectral/harmonic_transform.hpp"
 #include "reference/spectral/initial_state.hpp"
 #include "reference/spectral/invariants.hpp"
-#include "reference/format/lat_lon_grid.hpp"
+#include "solver/file_contract/lat_lon_grid.hpp"
 #include "reference/spectral/semi_implicit_leapfrog.hpp"
 #include "reference/spectral/time_stepper.hpp"
 

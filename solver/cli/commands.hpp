@@ -19,7 +19,4 @@ Command add_cases_command(CLI::App& app, int argc, const char* const* argv);
 // aborts the whole job instead of returning.
 bool& in_collective_phase();
 
-// Parses "1,2,5" into numbers; throws std::invalid_argument.
-std::vector<double> parse_number_list(const std::string& text, const std::string& option);
-
 } // namespace sphsw::cli

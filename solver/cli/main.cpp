@@ -1,7 +1,7 @@
 // sphsw: Lagrangian SPH shallow water solver on the rotating sphere.
 #include "solver/cli/commands.hpp"
 
-#include "reference/format/provenance.hpp"
+#include "solver/file_contract/provenance.hpp"
 
 #include <mpi.h>
 

@@ -2,10 +2,11 @@
 // 1-degree grid, evaluated from the case's exact solution (no solver).
 #include "solver/cli/commands.hpp"
 
-#include "reference/format/field_file.hpp"
-#include "reference/format/provenance.hpp"
-#include "reference/format/run_attributes.hpp"
+#include "solver/file_contract/field_file.hpp"
+#include "solver/file_contract/provenance.hpp"
+#include "solver/file_contract/run_attributes.hpp"
 #include "cases/registry.hpp"
+#include "solver/run/run_request.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,20 +1,22 @@
 // sphsw run: one case from particles to a run file, in four steps: resolve
-// (the case, and the settings from the option table: defaults, the
-// catalog's [solver] table or the restart file, the command line), check
+// (solver/run/run_request.hpp: the case, and the settings from the option
+// table: defaults, the catalog's [solver] table or the restart file, the
+// command line; a --resume's checkpoint), check
 // (run length, output days, output path), run (the simulation and its
 // driver) and record (the run file's attributes and the file).
 #include "solver/cli/commands.hpp"
 
 #include "cases/registry.hpp"
-#include "reference/format/field_file.hpp"
-#include "reference/format/provenance.hpp"
-#include "reference/format/run_attributes.hpp"
-#include "solver/instruction_set.hpp"
-#include "solver/memory_estimate.hpp"
-#include "solver/restart_file.hpp"
-#include "solver/run_driver.hpp"
-#include "solver/stability_check.hpp"
-#include "solver/run_settings.hpp"
+#include "solver/file_contract/field_file.hpp"
+#include "solver/file_contract/provenance.hpp"
+#include "solver/file_contract/run_attributes.hpp"
+#include "solver/base/instruction_set.hpp"
+#include "solver/run/memory_estimate.hpp"
+#include "solver/output/restart_file.hpp"
+#include "solver/run/run_driver.hpp"
+#include "solver/simulation/stability_check.hpp"
+#include "solver/run/run_request.hpp"
+#include "solver/run/run_settings.hpp"
 
 #include <mpi.h>
 #include <unistd.h>
@@ -30,173 +32,12 @@
 
 namespace sphsw::cli {
 
-std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(value))
-      throw std::invalid_argument(option + ": '" + item + "' is not a number");
-    out.push_back(value);
-  }
-  if (out.empty()) throw std::invalid_argument(option + " needs at least one value");
-  return out;
-}
-
 bool& in_collective_phase() {
   static bool flag = false;
   return flag;
 }
 
 namespace {
-
-// What the command line asks for; the settings are given as text by option
-// name (setting_options()).
-struct RunRequest {
-  std::string case_id, out, output_days, restart, variant;
-  std::string alpha, days; // numbers, parsed and checked by parse_number (run_settings.hpp)
-  std::string checkpoint_every; // days
-  bool resume = false;
-  bool perturbed = false, quiet = false;
-  std::map<std::string, std::string> given;
-};
-
-// The run the request resolves to.
-struct ResolvedRun {
-  std::unique_ptr<Case> test_case;
-  RunSettings settings;
-  std::optional<RestartFile> restart;
-  double start_day = 0, days = 0;
-  std::vector<double> output_days;
-  std::string catalog_note; // the catalog's [solver] settings applied, if any
-  double checkpoint_every = 0; // days; 0: none
-  std::string checkpoint;      // OUT.checkpoint
-  std::optional<RestartFile> resume; // the checkpoint a --resume continues
-};
-
-// A restarted run continues the same run: its case and variant come from the
-// restart file's attributes, and --case, --alpha or --perturbed given on the
-// command line must agree with them (otherwise it would not be the run it
-// continues). Its settings come from the file likewise (restore_settings).
-CaseOptions case_from_restart(const RunRequest& r, const format::Attributes& a, std::string& case_id) {
-  const auto c = a.text.find("case");
-  const auto m = a.text.find("method");
-  if (c == a.text.end() || m == a.text.end())
-    throw std::runtime_error("cannot restart from '" + r.restart + "': no attribute '" +
-                             (c == a.text.end() ? "case" : "method") + "'");
-  if (m->second != "sph") throw std::runtime_error("cannot restart from '" + r.restart + "': not an SPH run file");
-  case_id = c->second;
-  if (!r.case_id.empty()) {
-    std::string given = r.case_id;
-    for (auto& ch : given) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-    if (given != case_id) throw std::invalid_argument("--case differs from the restart file's case " + case_id);
-  }
-  CaseOptions o;
-  if (const auto it = a.numbers.find("alpha"); it != a.numbers.end()) o.alpha = it->second;
-  if (const auto it = a.numbers.find("perturbed"); it != a.numbers.end()) o.perturbed = it->second != 0;
-  auto differs = [](const char* option) {
-    return std::invalid_argument(std::string("--") + option + " differs from the restart file's value; a restarted "
-                                 "run keeps the case and scheme of the run it continues");
-  };
-  if (!r.alpha.empty() && parse_number("alpha", r.alpha, NumberRange{}) != o.alpha) throw differs("alpha");
-  if (r.perturbed && o.perturbed != true) throw differs("perturbed");
-  if (const auto it = a.text.find("variant"); it != a.text.end()) o.variant = it->second;
-  if (!r.variant.empty() && o.variant != r.variant) throw differs("variant");
-  return o;
-}
-
-ResolvedRun resolve(const RunRequest& r) {
-  ResolvedRun run;
-  std::map<std::string, SettingValue> given;
-  std::set<std::string> given_names;
-  for (const auto& [name, text] : r.given) {
-    given[name] = find_setting_option(name)->parse(text);
-    given_names.insert(name);
-  }
-  CaseOptions options;
-  std::string case_id = r.case_id;
-  if (!r.restart.empty()) {
-    run.restart = read_restart(r.restart);
-    options = case_from_restart(r, run.restart->attributes, case_id);
-    restore_settings(run.settings, run.restart->attributes, r.restart, given);
-    run.start_day = run.restart->state.time / earth::day;
-  } else if (case_id.empty()) {
-    throw std::invalid_argument("--case is required (or --restart RUN.nc)");
-  } else {
-    if (!r.alpha.empty()) options.alpha = parse_number("alpha", r.alpha, NumberRange{}); // finite; the case checks its range
-    if (r.perturbed) options.perturbed = true;
-    if (!r.variant.empty()) options.variant = r.variant;
-  }
-  run.test_case = make_case(case_id, options);
-  if (run.restart) check_restart_state(run.restart->state, earth::radius, run.test_case->terms().momentum, r.restart);
-  // The catalog's per-case solver settings (the [solver] table of its TOML
-  // file) replace the solver's defaults, the command line overrides both; a
-  // restart has them from its file already.
-  if (!run.restart) run.catalog_note = apply_catalog_settings(run.settings, run.test_case->catalog(), given_names);
-  for (const auto& [name, value] : given) find_setting_option(name)->set(run.settings, value);
-
-  run.days = !r.days.empty() ? parse_number("days", r.days, run_ranges::days) : run.test_case->default_days();
-  if (!r.checkpoint_every.empty())
-    run.checkpoint_every = parse_number("checkpoint-every", r.checkpoint_every, run_ranges::checkpoint_every);
-  run.checkpoint = r.out + ".checkpoint";
-  if (!r.output_days.empty()) {
-    run.output_days = parse_number_list(r.output_days, "--output-days");
-  } else {
-    for (double d : run.test_case->default_output_days())
-      if (d < run.days && d > run.start_day) run.output_days.push_back(d);
-  }
-  return run;
-}
-
-// What a checkpoint must have been made by for --resume to continue it:
-// the case and its parameters, every option of the table, the run length,
-// the output days, the restart it began from and the checkpoint interval,
-// as "key=value" lines (not the rank count: runs are bitwise the same at
-// any).
-std::string run_identity(const ResolvedRun& run, const RunRequest& r) {
-  auto number = [](double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return std::string(buf);
-  };
-  std::string id = "case=" + run.test_case->id() + "\n";
-  for (const auto& [k, v] : run.test_case->parameters()) id += k + "=" + number(v) + "\n";
-  for (const auto& o : setting_options()) id += o.name + "=" + o.text(run.settings) + "\n";
-  id += "days=" + number(run.days) + "\noutput-days=";
-  for (double d : run.output_days) id += number(d) + ",";
-  id += "\nrestart=" + r.restart + "\ncheckpoint-every=" + number(run.checkpoint_every) + "\n";
-  return id;
-}
-
-// --resume: the checkpoint, if there is one, checked against this command.
-void load_checkpoint(ResolvedRun& run, const RunRequest& r) {
-  if (!r.resume || !std::filesystem::exists(run.checkpoint)) return;
-  RestartFile cp = read_restart(run.checkpoint);
-  const auto made_by = cp.attributes.text.find("checkpoint_of");
-  if (made_by == cp.attributes.text.end())
-    throw std::invalid_argument("--resume: '" + run.checkpoint + "' is not a checkpoint of sphsw run");
-  const std::string mine = run_identity(run, r);
-  if (made_by->second != mine) {
-    // Name the first option that differs.
-    std::istringstream a(made_by->second), b(mine);
-    std::string la, lb;
-    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}
-    throw std::invalid_argument("--resume: '" + run.checkpoint + "' was made with other options (" + la +
-                                " there, " + lb + " here); run without --resume to start again");
-  }
-  check_restart_state(cp.state, earth::radius, run.test_case->terms().momentum, run.checkpoint);
-  for (const char* key : {"checkpoint_outputs", "checkpoint_first_step", "checkpoint_start_time"})
-    if (!cp.attributes.numbers.count(key))
-      throw std::invalid_argument("--resume: '" + run.checkpoint + "' has no attribute " + key);
-  run.resume = std::move(cp);
-}
 
 // The checks before anything is computed: run length, output days, and that
 // the output can be written (by the root rank, which writes; every rank
@@ -401,7 +242,7 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   a.numbers["mass_fit_depth_error"] = out.init.mass_fit.max_relative_error;
   if (!run.resume) a.numbers["setup_seconds"] = out.setup_seconds;
   // The pair passes' instruction set: the same results on each, not the
-  // same speed (solver/instruction_set.hpp).
+  // same speed (solver/base/instruction_set.hpp).
   a.text["instruction_set"] = name(instruction_set_in_use());
   format::add_run_end(a, out.end_day, out.summary.steps);
   a.numbers["days"] = out.end_day; // the same as run_days, for readers of files before run_days
@@ -455,6 +296,7 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
   SimulationSettings s = run.settings.simulation;
   s.communicator = MPI_COMM_WORLD;
   in_collective_phase() = ranks > 1;
+  check_settings(s); // the option table's ranges, before any work
   Simulation sim(*run.test_case, s);
   RunRecorder recorder(sim);
   const bool talk = !r.quiet && rank == 0;

@@ -21,8 +21,8 @@
 //   force     pair_forces, least-squares gradient (the default);
 // and step = Simulation::step, remaps (one per remap_every steps) included.
 #include "cases/registry.hpp"
-#include "solver/instruction_set.hpp"
-#include "solver/simulation.hpp"
+#include "solver/base/instruction_set.hpp"
+#include "solver/simulation/simulation.hpp"
 
 #include <mpi.h>
 

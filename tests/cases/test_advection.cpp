@@ -1,8 +1,8 @@
 // Advection-only runs (W1): particles follow the prescribed wind and carry
 // their tracer; no SPH forces.
 #include "cases/registry.hpp"
-#include "solver/run_driver.hpp"
-#include "solver/simulation.hpp"
+#include "solver/run/run_driver.hpp"
+#include "solver/simulation/simulation.hpp"
 
 #include <gtest/gtest.h>
 

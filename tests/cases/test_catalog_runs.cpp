@@ -4,8 +4,8 @@
 // finite, on the sphere, and keep its mass.
 #include "cases/catalog.hpp"
 #include "cases/registry.hpp"
-#include "solver/run_settings.hpp"
-#include "solver/simulation.hpp"
+#include "solver/run/run_settings.hpp"
+#include "solver/simulation/simulation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -27,7 +27,7 @@ NOT_FINITE = "must be a finite number"
 NOT_A_NUMBER = "is not a number"
 
 # sphsw run's numeric options: (option, {bad value: message}). Negative and
-# huge values fall outside each option's range (solver/run_settings.cpp).
+# huge values fall outside each option's range (solver/run/run_settings.cpp).
 RANGE = r"must (lie in|be >=)"
 TABLE_OPTIONS = ["particles", "eta", "viscosity", "viscosity-beta", "contact-radius", "contact-strength", "cfl",
                  "skin", "diagnostics-every", "rebalance-every", "days", "checkpoint-every", "jitter",

@@ -4,13 +4,13 @@
 // design (neighbours in global-id order, integer reductions) makes the
 // floating-point operations themselves independent of the decomposition, so
 // any difference at all is a bug, not round-off.
-#include "solver/domain_decomposition.hpp"
-#include "solver/neighbour_grid.hpp"
-#include "solver/particle_exchange.hpp"
-#include "solver/particle_set.hpp"
+#include "solver/parallel/domain_decomposition.hpp"
+#include "solver/neighbours/neighbour_grid.hpp"
+#include "solver/parallel/particle_exchange.hpp"
+#include "solver/point_sets/quasi_uniform_points.hpp"
 #include "cases/registry.hpp"
-#include "solver/reproducible_sum.hpp"
-#include "solver/simulation.hpp"
+#include "solver/parallel/reproducible_sum.hpp"
+#include "solver/simulation/simulation.hpp"
 
 #include <gtest/gtest.h>
 #include <mpi.h>

@@ -1,8 +1,8 @@
-// Temporary outputs (reference/format/atomic_output.hpp): SIGTERM and SIGINT
+// Temporary outputs (solver/file_contract/atomic_output.hpp): SIGTERM and SIGINT
 // remove a registered partial file and still end the process by the signal;
 // stale partials of dead processes are removed, those of live ones kept;
 // existing non-regular files are refused as outputs.
-#include "reference/format/atomic_output.hpp"
+#include "solver/file_contract/atomic_output.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Conservation over 100 steps: mass, the sphere constraint, and angular
 // momentum with Omega = 0 and hs = 0.
 #include "cases/registry.hpp"
-#include "solver/simulation.hpp"
+#include "solver/simulation/simulation.hpp"
 
 #include <gtest/gtest.h>
 #include <cstdio>

@@ -6,7 +6,7 @@
 // second order in dt, and the masses m_i must follow h_i (the column's area
 // V_i = m_i / h_i is changed by the divergence only, zero here).
 #include "cases/case.hpp"
-#include "solver/simulation.hpp"
+#include "solver/simulation/simulation.hpp"
 
 #include <gtest/gtest.h>
 

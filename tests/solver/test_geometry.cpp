@@ -1,6 +1,6 @@
 // Geometry on the sphere: distances and tangents (the drift and the
 // rotation: test_particle_motion.cpp).
-#include "solver/geometry.hpp"
+#include "solver/base/geometry.hpp"
 
 #include <gtest/gtest.h>
 #include <random>

@@ -5,15 +5,20 @@
 // the depth pass's short form (pair_weights) the full one's pairs, and with
 // the fit in one sweep the two passes'; and the
 // batched MLS reconstruction the one-query fit.
-#include "solver/geometry.hpp"
-#include "solver/instruction_set.hpp"
-#include "solver/kernel.hpp"
-#include "solver/local_polynomial_fit.hpp"
-#include "solver/mls_reconstruction.hpp"
-#include "solver/neighbour_grid.hpp"
-#include "solver/neighbour_list.hpp"
-#include "solver/pair_interactions.hpp"
-#include "solver/particle_set.hpp"
+#include "solver/base/geometry.hpp"
+#include "solver/base/instruction_set.hpp"
+#include "solver/approximation/kernel.hpp"
+#include "solver/approximation/local_polynomial_fit.hpp"
+#include "solver/approximation/mls_reconstruction.hpp"
+#include "solver/neighbours/neighbour_grid.hpp"
+#include "solver/neighbours/neighbour_list.hpp"
+#include "solver/sph/pair_geometry.hpp"
+#include "solver/sph/gradient_weights.hpp"
+#include "solver/sph/divergence.hpp"
+#include "solver/sph/pair_forces.hpp"
+#include "solver/sph/twicing.hpp"
+#include "solver/sph/disorder.hpp"
+#include "solver/point_sets/quasi_uniform_points.hpp"
 
 #include <gtest/gtest.h>
 #include <cmath>

@@ -1,6 +1,6 @@
 // sphsw run --jitter: the disordered particle set (particle_set.hpp).
-#include "solver/geometry.hpp"
-#include "solver/particle_set.hpp"
+#include "solver/base/geometry.hpp"
+#include "solver/point_sets/quasi_uniform_points.hpp"
 
 #include <gtest/gtest.h>
 #include <cmath>

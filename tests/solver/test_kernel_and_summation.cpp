@@ -1,10 +1,15 @@
 // Kernel normalisation on the sphere, and what the summation depth does
 // with a constant depth.
-#include "solver/kernel.hpp"
-#include "solver/mass_fit.hpp"
-#include "solver/neighbour_list.hpp"
-#include "solver/pair_interactions.hpp"
-#include "solver/particle_set.hpp"
+#include "solver/approximation/kernel.hpp"
+#include "solver/remap/mass_fit.hpp"
+#include "solver/neighbours/neighbour_list.hpp"
+#include "solver/sph/pair_geometry.hpp"
+#include "solver/sph/gradient_weights.hpp"
+#include "solver/sph/divergence.hpp"
+#include "solver/sph/pair_forces.hpp"
+#include "solver/sph/twicing.hpp"
+#include "solver/sph/disorder.hpp"
+#include "solver/point_sets/quasi_uniform_points.hpp"
 
 #include <gtest/gtest.h>
 #include <numbers>

@@ -1,18 +1,23 @@
 // The consistent operators of the default scheme: the least-squares
-// gradient and divergence (pair_interactions.hpp), the MLS reconstruction
+// gradient and divergence (solver/sph/gradient_weights.hpp, divergence.hpp), the MLS reconstruction
 // (mls_reconstruction.hpp) and the remapping (remapping.hpp). Each is
 // checked against an exact field on the sphere at N = 2562 and 10242 and
 // must converge at its design order in H (H halves when N quadruples): the
 // property the SPH sums lack on disordered sets (docs/solver.md).
-#include "solver/geometry.hpp"
-#include "solver/kernel.hpp"
-#include "solver/mls_reconstruction.hpp"
-#include "solver/neighbour_list.hpp"
-#include "solver/pair_interactions.hpp"
-#include "solver/particle_set.hpp"
-#include "solver/grid_interpolation.hpp"
-#include "solver/remapping.hpp"
-#include "reference/format/lat_lon_grid.hpp"
+#include "solver/base/geometry.hpp"
+#include "solver/approximation/kernel.hpp"
+#include "solver/approximation/mls_reconstruction.hpp"
+#include "solver/neighbours/neighbour_list.hpp"
+#include "solver/sph/pair_geometry.hpp"
+#include "solver/sph/gradient_weights.hpp"
+#include "solver/sph/divergence.hpp"
+#include "solver/sph/pair_forces.hpp"
+#include "solver/sph/twicing.hpp"
+#include "solver/sph/disorder.hpp"
+#include "solver/point_sets/quasi_uniform_points.hpp"
+#include "solver/output/grid_interpolation.hpp"
+#include "solver/remap/remapping.hpp"
+#include "solver/file_contract/lat_lon_grid.hpp"
 
 #include <gtest/gtest.h>
 #include <cmath>

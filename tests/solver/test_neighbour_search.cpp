@@ -1,9 +1,9 @@
 // The neighbour grid against brute force, where lon-lat grids go wrong:
 // uniform random sets, clusters at both poles, and sets across the 0/360 seam;
 // the near list of a wider Verlet list.
-#include "solver/neighbour_grid.hpp"
-#include "solver/neighbour_list.hpp"
-#include "solver/particles.hpp"
+#include "solver/neighbours/neighbour_grid.hpp"
+#include "solver/neighbours/neighbour_list.hpp"
+#include "solver/particles/particle_arrays.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>

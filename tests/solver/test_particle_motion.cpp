@@ -1,7 +1,7 @@
-// The kick and the drift over the particle arrays (solver/particle_motion.hpp)
+// The kick and the drift over the particle arrays (solver/particles/particle_motion.hpp)
 // and the small-angle sine and cosine they use.
-#include "solver/particle_motion.hpp"
-#include "solver/small_angle_sine_cosine.hpp"
+#include "solver/particles/particle_motion.hpp"
+#include "solver/base/small_angle_sine_cosine.hpp"
 
 #include <gtest/gtest.h>
 #include <cmath>

@@ -1,7 +1,7 @@
-// The option table (solver/run_settings.hpp): names and ranges checked in
+// The option table (solver/run/run_settings.hpp): names and ranges checked in
 // one place, the attributes a run file records, and a restart's agreement
 // with the file it continues.
-#include "solver/run_settings.hpp"
+#include "solver/run/run_settings.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 // tail past the last whole batch), for each rule; and fastest_signal_speed()
 // gives the bits of the one-by-one maximum it replaced.
 #include "cases/registry.hpp"
-#include "solver/signal_speed.hpp"
-#include "solver/stability_check.hpp"
+#include "solver/sph/signal_speed.hpp"
+#include "solver/simulation/stability_check.hpp"
 
 #include <gtest/gtest.h>
 

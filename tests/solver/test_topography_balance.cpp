@@ -2,7 +2,7 @@
 // uses the same pair operator as the depth gradient, so a flat free surface
 // h + hs exerts no force (the well-balanced property).
 #include "cases/registry.hpp"
-#include "solver/simulation.hpp"
+#include "solver/simulation/simulation.hpp"
 
 #include <gtest/gtest.h>
 #include <cstdio>

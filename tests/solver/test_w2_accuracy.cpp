@@ -1,11 +1,11 @@
 // W2 (steady geostrophic flow) at N = 2562 for one day: the normalised
 // l2(h) on the 1-degree grid against the exact solution, measured by the
 // validation layer (tests/support/validate_score.hpp).
-#include "solver/grid_interpolation.hpp"
-#include "reference/format/lat_lon_grid.hpp"
+#include "solver/output/grid_interpolation.hpp"
+#include "solver/file_contract/lat_lon_grid.hpp"
 #include "cases/registry.hpp"
-#include "solver/run_driver.hpp"
-#include "solver/simulation.hpp"
+#include "solver/run/run_driver.hpp"
+#include "solver/simulation/simulation.hpp"
 #include "tests/support/validate_score.hpp"
 
 #include <gtest/gtest.h>

@@ -7,7 +7,7 @@
 #pragma once
 
 #include "cases/case.hpp"
-#include "reference/format/field_file.hpp"
+#include "solver/file_contract/field_file.hpp"
 
 #include <unistd.h>
 
