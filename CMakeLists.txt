@@ -14,6 +14,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # machines needs the same instruction set.
 option(SPHSW_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# GCC notes that passing 64-byte-aligned vectors (simd_lanes.hpp's Lanes) by
+# value changed ABI in GCC 4.6. Every such function is inline in one binary
+# built by one compiler, so no call crosses that ABI: the note is silenced.
+add_compile_options(-Wno-psabi)
 # No errno from the math library: nothing reads it, and a sqrt that may set
 # it is a call the compiler cannot vectorise (the pair loops,
 # docs/performance.md). Results are unchanged: IEEE sqrt is exact either way.

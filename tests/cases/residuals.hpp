@@ -18,6 +18,8 @@
 // check the case's analytic forcing without using its derivation.
 #pragma once
 
+#include <type_traits>
+
 #include "cases/case.hpp"
 
 #include <cmath>
@@ -44,9 +46,14 @@ inline Vec3 along(const Frame& f, const Vec3& e, double s) {
 }
 
 // Fourth-order central difference of g(s) at s = 0 with step d.
+// The four samples are named values, not temporaries of one Eigen
+// expression: of those GCC 12 reports -Wmaybe-uninitialized (a false
+// positive inside Eigen's packet loads) at every use.
 template <class G>
 auto derivative(G&& g, double d) {
-  return (g(-2 * d) - 8.0 * g(-d) + 8.0 * g(d) - g(2 * d)) / (12 * d);
+  using Value = std::decay_t<decltype(g(d))>;
+  const Value far_left = g(-2 * d), left = g(-d), right = g(d), far_right = g(2 * d);
+  return Value((far_left - 8.0 * left + 8.0 * right - far_right) / (12 * d));
 }
 
 struct Residual {
