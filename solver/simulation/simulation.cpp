@@ -439,46 +439,20 @@ void Simulation::evaluate_initial_forces(bool want_vorticity) {
   evaluate_forces(want_vorticity, time_); // again, now with the switch's input of this state
 }
 
+// The remap in four steps: twice the flow at its own particles, gather the
+// whole flow on every rank, find the reference particles this rank owns
+// (once), and reconstruct them from the flow (remapping.hpp).
 void Simulation::remap(bool want_vorticity) {
   // Every particle of the flow on every rank, in id order (each new value
   // reads the flow within its MLS support; with twicing that flow is twiced
   // first, each rank at its own particles, over their pairs in id order):
   // the new state then does not depend on the decomposition.
-  auto fields = particle_fields(p_);
-  // Twicing at the particles from this step's pairs (within the support
-  // already: no search), each rank its own; the flow then carries the
-  // twiced free surface h + hs in place of h, and the twiced velocity.
   const bool twicing = settings_.scheme.remap_interpolation == RemapInterpolation::twicing;
   std::vector<std::vector<double>> twiced;
   std::size_t twicing_fallbacks = 0;
-  if (twicing) {
-    exchange_->update_ghosts({{&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}}); // the second half kick's
-    std::vector<double> surface(p_.h);
-    if (terms_.topography)
-      for (std::size_t j = 0; j < p_.size(); ++j) surface[j] += bottom_[j];
-    twicing_fallbacks = twice_at_particles(p_, pairs(), kernel_->value(0.0), radius_, H_,
-                                           settings_.scheme.remap_degree, {&p_.u, &p_.v, &p_.w, &surface}, twiced);
-    // particle_fields()' order, which into[] below reads back.
-    fields = {{&p_.x, 1}, {&p_.y, 1}, {&p_.z, 1}, {&twiced[0], 1}, {&twiced[1], 1}, {&twiced[2], 1}, {&p_.m, 1},
-              {&twiced[3], 1}};
-  }
-  std::vector<std::int64_t> ids;
-  std::vector<std::vector<double>> g;
-  exchange_->gather(p_, fields, 0, ids, g);
+  const auto fields = twicing ? twiced_flow_fields(twiced, twicing_fallbacks) : particle_fields(p_);
+  Particles flow = gathered_flow(fields);
   const std::size_t n = global_particles_;
-  ids.resize(n);
-  g.resize(fields.size());
-  MPI_Bcast(ids.data(), static_cast<int>(n), MPI_INT64_T, 0, settings_.communicator);
-  for (auto& a : g) {
-    a.resize(n);
-    MPI_Bcast(a.data(), static_cast<int>(n), MPI_DOUBLE, 0, settings_.communicator);
-  }
-  Particles flow;
-  flow.resize(n);
-  flow.owned = n;
-  flow.id = ids;
-  std::vector<double>* into[] = {&flow.x, &flow.y, &flow.z, &flow.u, &flow.v, &flow.w, &flow.m, &flow.h};
-  for (std::size_t k = 0; k < fields.size(); ++k) *into[k] = std::move(g[k]);
   std::vector<double> flow_bottom;
   if (terms_.topography && !twicing)
     for (std::size_t j = 0; j < n; ++j) flow_bottom.push_back(case_.topography(flow.position(j)));
@@ -505,31 +479,7 @@ void Simulation::remap(bool want_vorticity) {
     order_by_cell(reference_.points);
     distribute({});
   } else {
-    // Each rank reconstructs the reference particles it will own. After a
-    // remap the particles are the reference set, so the decomposition is
-    // always the one its cell counts give (what distribute() computes):
-    // kept from the first remap.
-    if (!reference_decomposition_) {
-      reference_decomposition_ = std::make_unique<DomainDecomposition>(search_angle(), exchange_->ranks());
-      std::vector<std::int64_t> count(reference_decomposition_->cells().cell_count(), 0);
-      // The unit vectors as distribute() computes them, X / a, to the bit.
-      auto unit = [&](std::size_t k) -> Vec3 { return (radius_ * reference_.points[k]) / radius_; };
-      for (std::size_t k = 0; k < n; ++k) ++count[reference_decomposition_->cells().cell_of(unit(k))];
-      reference_decomposition_->balance(count);
-      std::vector<std::size_t> curve;
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t cell = reference_decomposition_->cells().cell_of(unit(k));
-        if (reference_decomposition_->owner_of_cell(cell) != exchange_->rank()) continue;
-        reference_owned_.push_back(k);
-        curve.push_back(reference_decomposition_->curve_position(cell));
-      }
-      // migrate()'s order (the ids are k): computed once instead of that
-      // sort at every remap (4.5 ms at N = 40962).
-      const std::vector<std::size_t> order = storage_order(curve, reference_owned_);
-      std::vector<std::size_t> sorted(order.size());
-      for (std::size_t t = 0; t < order.size(); ++t) sorted[t] = reference_owned_[order[t]];
-      reference_owned_ = std::move(sorted);
-    }
+    if (!reference_decomposition_) own_reference_particles();
     // Each rank makes exactly the particles it owns, already in migrate()'s
     // order: nothing to migrate.
     p_ = remap_to_reference_set(flow, reference_, reference_owned_, settings_.communicator, *kernel_, radius_, H_,
@@ -542,6 +492,70 @@ void Simulation::remap(bool want_vorticity) {
   outcome.fallbacks += twicing_fallbacks;
   remap_mass_correction_ = std::max(remap_mass_correction_, std::abs(1.0 - outcome.mass_scale));
   evaluate_initial_forces(want_vorticity);
+}
+
+std::vector<ParticleField> Simulation::twiced_flow_fields(std::vector<std::vector<double>>& twiced,
+                                                          std::size_t& fallbacks) {
+  // Twicing at the particles from this step's pairs (within the support
+  // already: no search), each rank its own; the flow then carries the
+  // twiced free surface h + hs in place of h, and the twiced velocity.
+  exchange_->update_ghosts({{&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}}); // the second half kick's
+  std::vector<double> surface(p_.h);
+  if (terms_.topography)
+    for (std::size_t j = 0; j < p_.size(); ++j) surface[j] += bottom_[j];
+  fallbacks = twice_at_particles(p_, pairs(), kernel_->value(0.0), radius_, H_, settings_.scheme.remap_degree,
+                                 {&p_.u, &p_.v, &p_.w, &surface}, twiced);
+  // particle_fields()' order, which gathered_flow() reads back.
+  return {{&p_.x, 1}, {&p_.y, 1}, {&p_.z, 1}, {&twiced[0], 1}, {&twiced[1], 1}, {&twiced[2], 1}, {&p_.m, 1},
+          {&twiced[3], 1}};
+}
+
+Particles Simulation::gathered_flow(const std::vector<ParticleField>& fields) {
+  std::vector<std::int64_t> ids;
+  std::vector<std::vector<double>> g;
+  exchange_->gather(p_, fields, 0, ids, g);
+  const std::size_t n = global_particles_;
+  ids.resize(n);
+  g.resize(fields.size());
+  MPI_Bcast(ids.data(), static_cast<int>(n), MPI_INT64_T, 0, settings_.communicator);
+  for (auto& a : g) {
+    a.resize(n);
+    MPI_Bcast(a.data(), static_cast<int>(n), MPI_DOUBLE, 0, settings_.communicator);
+  }
+  Particles flow;
+  flow.resize(n);
+  flow.owned = n;
+  flow.id = ids;
+  std::vector<double>* into[] = {&flow.x, &flow.y, &flow.z, &flow.u, &flow.v, &flow.w, &flow.m, &flow.h};
+  for (std::size_t k = 0; k < fields.size(); ++k) *into[k] = std::move(g[k]);
+  return flow;
+}
+
+void Simulation::own_reference_particles() {
+  // Each rank reconstructs the reference particles it will own. After a
+  // remap the particles are the reference set, so the decomposition is
+  // always the one its cell counts give (what distribute() computes):
+  // kept from the first remap.
+  const std::size_t n = global_particles_;
+  reference_decomposition_ = std::make_unique<DomainDecomposition>(search_angle(), exchange_->ranks());
+  std::vector<std::int64_t> count(reference_decomposition_->cells().cell_count(), 0);
+  // The unit vectors as distribute() computes them, X / a, to the bit.
+  auto unit = [&](std::size_t k) -> Vec3 { return (radius_ * reference_.points[k]) / radius_; };
+  for (std::size_t k = 0; k < n; ++k) ++count[reference_decomposition_->cells().cell_of(unit(k))];
+  reference_decomposition_->balance(count);
+  std::vector<std::size_t> curve;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t cell = reference_decomposition_->cells().cell_of(unit(k));
+    if (reference_decomposition_->owner_of_cell(cell) != exchange_->rank()) continue;
+    reference_owned_.push_back(k);
+    curve.push_back(reference_decomposition_->curve_position(cell));
+  }
+  // migrate()'s order (the ids are k): computed once instead of that
+  // sort at every remap (4.5 ms at N = 40962).
+  const std::vector<std::size_t> order = storage_order(curve, reference_owned_);
+  std::vector<std::size_t> sorted(order.size());
+  for (std::size_t t = 0; t < order.size(); ++t) sorted[t] = reference_owned_[order[t]];
+  reference_owned_ = std::move(sorted);
 }
 
 void Simulation::evaluate_forces(bool want_vorticity, double t) {

@@ -191,6 +191,13 @@ private:
   // see step(). 'divergence_known': divergence_ holds div_s u already.
   void carry_depth(double dt, double t, bool source_first, bool divergence_known = false);
   void remap(bool want_vorticity);
+  // remap()'s steps: the flow's fields twiced at this rank's particles (in
+  // particle_fields()' order, the twiced values kept in 'twiced'); the whole
+  // flow gathered on every rank in id order; the reference particles this
+  // rank owns and their order (reference_owned_, at the first remap).
+  std::vector<ParticleField> twiced_flow_fields(std::vector<std::vector<double>>& twiced, std::size_t& fallbacks);
+  Particles gathered_flow(const std::vector<ParticleField>& fields);
+  void own_reference_particles();
   // A forced case's sources F and S at the owned particles at time t
   // (Case::forcing()). A step wants them at (x^(n+1), t^(n+1)) three times:
   // the depth's second half, the momentum source and the next step's first
