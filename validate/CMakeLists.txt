@@ -6,8 +6,10 @@
 # (validate/pyproject.toml installs the same package with pip instead.)
 include(GNUInstallDirs)
 set(SPHSW_PYTHON_DIR ${CMAKE_INSTALL_LIBDIR}/sphsw/python)
+# The subpackages come with it (install(DIRECTORY) keeps the folders), and
+# the report templates (report/templates/*.j2 and the stylesheets they include).
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${SPHSW_PYTHON_DIR}/validate
-        FILES_MATCHING PATTERN "*.py" PATTERN "*.toml" PATTERN "README.md"
+        FILES_MATCHING PATTERN "*.py" PATTERN "*.toml" PATTERN "*.j2" PATTERN "*.css"
         PATTERN "tests" EXCLUDE PATTERN "__pycache__" EXCLUDE PATTERN "pyproject.toml" EXCLUDE)
 install(FILES ${SPHSW_GENERATED}/validate_build_info.py DESTINATION ${SPHSW_PYTHON_DIR}/validate
         RENAME _build_info.py)

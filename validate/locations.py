@@ -18,13 +18,16 @@ import os
 import shutil
 from pathlib import Path
 
-SOURCE_ROOT = Path(__file__).resolve().parent.parent
+# The folder that holds this package: a checkout's root when run from a
+# source tree (every module asks here, none works it out itself).
+PACKAGE_DIR = Path(__file__).resolve().parent
+ROOT = PACKAGE_DIR.parent
 BUILD_PATHS = {"sphsw": Path("build") / "solver" / "sphsw",
                "sphsw-spectral": Path("build") / "reference" / "spectral" / "sphsw-spectral"}
 
 
 def in_source_tree() -> bool:
-    return (SOURCE_ROOT / "CMakeLists.txt").is_file() and (SOURCE_ROOT / "cases").is_dir()
+    return (ROOT / "CMakeLists.txt").is_file() and (ROOT / "cases").is_dir()
 
 
 def prefix() -> Path | None:
@@ -35,7 +38,7 @@ def prefix() -> Path | None:
 def program(name: str) -> Path:
     """sphsw or sphsw-spectral (which may not exist: callers say so)."""
     if in_source_tree():
-        return SOURCE_ROOT / BUILD_PATHS[name]
+        return ROOT / BUILD_PATHS[name]
     if prefix() is not None:
         return prefix() / "bin" / name
     found = shutil.which(name)
@@ -44,7 +47,7 @@ def program(name: str) -> Path:
 
 def reference_dir() -> Path:
     if in_source_tree():
-        return SOURCE_ROOT / "reference"
+        return ROOT / "reference"
     if prefix() is not None:
         return prefix() / "share" / "sphsw" / "reference"
     return Path.cwd() / "reference"
@@ -52,4 +55,4 @@ def reference_dir() -> Path:
 
 def work_dir() -> Path:
     """Where runs/ and reports/ go by default."""
-    return SOURCE_ROOT if in_source_tree() else Path.cwd()
+    return ROOT if in_source_tree() else Path.cwd()

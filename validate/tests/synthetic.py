@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import netCDF4
 
-from validate import grid
+from validate.files import grid
 from validate.constants import DAY, RADIUS
 
 

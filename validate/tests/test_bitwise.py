@@ -1,4 +1,4 @@
-"""`python3 -m validate bitwise` (validate/bitwise.py) on small netCDF-4
+"""`python3 -m validate bitwise` (validate/compare/bitwise.py) on small netCDF-4
 files made here: root variables, a 'particles' group along 'time' and a
 'diagnostics' group along 'step'.
 """
@@ -194,7 +194,7 @@ def test_bad_input(tmp_path):
 
 def test_compare_files_api(tmp_path):
     """What validate compare calls: the timers are left out by default."""
-    from validate import bitwise
+    from validate.compare import bitwise
     a, b = make(tmp_path / "a.nc"), make(tmp_path / "b.nc")
     assert bitwise.compare_files(a, b).equal
     c = bitwise.compare_files(a, b, skip=())

@@ -20,7 +20,9 @@ import pytest
 
 netCDF4 = pytest.importorskip("netCDF4")
 
-from validate import catalog, plan, verdict  # noqa: E402
+from validate.campaign import catalog, plan, run_status  # noqa: E402
+from validate.campaign.planned_run import Run, variant_slug  # noqa: E402
+from validate.metrics import verdict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SPHSW = ROOT / "build" / "solver" / "sphsw"
@@ -163,7 +165,7 @@ def test_tiers_file_plans_every_available_case():
     # the same folder names from a solver whose catalog JSON has no slug yet
     for c in entries:
         for v in c["variants"]:
-            assert plan.variant_slug({k: x for k, x in v.items() if k != "slug"}) == v["slug"]
+            assert variant_slug({k: x for k, x in v.items() if k != "slug"}) == v["slug"]
     std, _ = plan.plan(entries, tiers["standard"], Path("/nonexistent"), None, False)
     for cid in avail:
         assert len({r.n for r in std if r.case == cid}) == 3
@@ -177,7 +179,7 @@ def test_catalog_is_the_solvers_reading():
     entries = catalog.load(SPHSW)
     w1, gal = catalog.entry(entries, "w1"), catalog.entry(entries, "GAL")
     assert w1["solver"] == {"eta": 1.0} and w1["physics"]["momentum"] is False
-    # the forcing switch, data for the verdict's note (validate/verdict.py)
+    # the forcing switch, data for the verdict's note (validate/campaign/run_status.py)
     assert {c["id"] for c in entries if c["physics"]["forcing"]} == {"W4"}
     assert [v["days"] for v in gal["variants"]] == [5, 6]
     assert gal["variants"][1]["output_days"] == [4, 5, 6] and gal["variants"][1]["perturbed"] is True
@@ -192,7 +194,7 @@ def test_catalog_is_the_solvers_reading():
 def test_runs_give_no_solver_settings_the_solver_applies_them(tmp_path):
     """The catalog's [solver] table (W1's eta) is applied once, by the solver:
     the campaign's command does not pass it, and the run file records it."""
-    from validate import execute
+    from validate.campaign import execute
     entries = catalog.load(SPHSW)
     runs, _ = plan.plan(entries, {"variants": "first", "ladder": [642], "days": 0.05},
                         tmp_path, ["W1"], False)
@@ -213,25 +215,25 @@ def _variant(days=5):
 def test_expected_failure_and_thresholds():
     c = {"id": "X", "thresholds": {"particles": 642, "l2_h": 1e-3, "expected_failure": "why"}}
     v = _variant()
-    r = plan.Run("X", v, "sph", 642, 5.0, [5.0], Path("/x"), "analytic", c)
-    assert verdict.thresholds_for(r) == ({"l2_h": 1e-3}, None)
-    assert verdict.expected_failure(r) == "why"
-    r2 = plan.Run("X", v, "sph", 2562, 5.0, [5.0], Path("/x"), "analytic", c)
-    assert verdict.thresholds_for(r2)[1] == "thresholds at N642"
-    r3 = plan.Run("X", v, "sph", 642, 2.0, [2.0], Path("/x"), "analytic", c)
-    assert verdict.thresholds_for(r3)[1] == "thresholds at day 5"
+    r = Run("X", v, "sph", 642, 5.0, [5.0], Path("/x"), "analytic", c)
+    assert run_status.thresholds_for(r) == ({"l2_h": 1e-3}, None)
+    assert run_status.expected_failure(r) == "why"
+    r2 = Run("X", v, "sph", 2562, 5.0, [5.0], Path("/x"), "analytic", c)
+    assert run_status.thresholds_for(r2)[1] == "thresholds at N642"
+    r3 = Run("X", v, "sph", 642, 2.0, [2.0], Path("/x"), "analytic", c)
+    assert run_status.thresholds_for(r3)[1] == "thresholds at day 5"
     # a variant marked judged = false (GAL perturbed): the case's limits are not its own
     unjudged = dict(v, judged=False)
-    assert verdict.thresholds_for(plan.Run("X", unjudged, "sph", 642, 5.0, [5.0], Path("/x"), "analytic", c))[1] \
+    assert run_status.thresholds_for(Run("X", unjudged, "sph", 642, 5.0, [5.0], Path("/x"), "analytic", c))[1] \
         == "the catalog's thresholds do not judge this variant"
     row = {"status": "FAIL", "notes": []}
-    assert verdict.finish_status(row, "why")["status"] == "XFAIL"
+    assert run_status.finish_status(row, "why")["status"] == "XFAIL"
     row = {"status": "ERROR", "notes": []}
-    assert verdict.finish_status(row, "why")["status"] == "ERROR"   # a crash is ERROR, always (issue 13)
+    assert run_status.finish_status(row, "why")["status"] == "ERROR"   # a crash is ERROR, always (issue 13)
     row = {"status": "PASS", "notes": [], "thresholds": {}}
-    assert verdict.finish_status(row, "why")["status"] == "PASS"   # thresholds n/a
+    assert run_status.finish_status(row, "why")["status"] == "PASS"   # thresholds n/a
     row = {"status": "PASS", "notes": [], "thresholds": {"l2_h": 1e-3}}
-    assert verdict.finish_status(row, "why")["status"] == "XPASS"
+    assert run_status.finish_status(row, "why")["status"] == "XPASS"
 
 
 def test_overall_is_fail_exactly_when_a_case_fails_or_errs():
@@ -259,7 +261,7 @@ def test_long_runs_checkpoint_and_resume():
     resumes from its checkpoint when the campaign is run again; shorter runs
     and spectral runs do not checkpoint."""
     from types import SimpleNamespace
-    from validate import execute
+    from validate.campaign import execute
     long_run = SimpleNamespace(method="sph", n=40962, days=14.0)
     assert execute.checkpoint_args(long_run) == ["--checkpoint-every", "1.4", "--resume"]
     assert execute.checkpoint_args(SimpleNamespace(method="sph", n=10242, days=15.0)) == []
@@ -269,8 +271,8 @@ def test_long_runs_checkpoint_and_resume():
 def test_a_forced_case_row_says_its_drifts_are_no_conservation_measure(monkeypatch, tmp_path):
     """The note comes from the catalog's physics.forcing, not from a case list."""
     scored = {**{k: 0.0 for k in verdict.SCORED_KEYS}, "verdict": "PASS", "reasons": [], "notes": []}
-    monkeypatch.setattr(verdict.score, "score", lambda run, ref: dict(scored))
-    monkeypatch.setattr(verdict.reference, "_header", lambda path: (None, [1.0]))
+    monkeypatch.setattr(run_status.score, "score", lambda run, ref: dict(scored))
+    monkeypatch.setattr(run_status.reference, "_header", lambda path: (None, [1.0]))
 
     class Runner:
         ranks = 1
@@ -279,9 +281,9 @@ def test_a_forced_case_row_says_its_drifts_are_no_conservation_measure(monkeypat
             return tmp_path / "reference.nc"
 
     for forcing in (True, False):
-        r = plan.Run("ANY", {"name": "v", "days": 1.0}, "sph", 642, 1.0, [1.0], tmp_path, "analytic",
+        r = Run("ANY", {"name": "v", "days": 1.0}, "sph", 642, 1.0, [1.0], tmp_path, "analytic",
                      {"physics": {"forcing": forcing}, "thresholds": {}})
-        row = verdict.score_run(r, {"exit_status": 0}, Runner(), tmp_path)
+        row = run_status.score_run(r, {"exit_status": 0}, Runner(), tmp_path)
         assert row["status"] == "PASS", row["reasons"]
         assert row.get("forced", False) is forcing
         assert any("not a conservation measure" in n for n in row["notes"]) is forcing

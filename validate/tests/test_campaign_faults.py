@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from validate import report_folder
+from validate.report import folder as report_folder
 
 ROOT = Path(__file__).resolve().parents[2]
 FAKE = Path(__file__).resolve().parent / "fake_sphsw.py"

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from validate import execute, plan
+from validate.campaign import execute
+from validate.campaign.planned_run import Run
 from validate.__main__ import main as validate_main
 from validate.errors import ValidationError
 
@@ -20,9 +21,9 @@ def which_of(*present):
     return lambda name: f"/opt/mpi/bin/{name}" if name in present else None
 
 
-def sph_run(tmp: Path) -> execute.Run:
+def sph_run(tmp: Path) -> Run:
     v = {"name": "default", "alpha": 0.0, "output_days": [1.0]}
-    return plan.Run("W2", v, "sph", 642, 1.0, [1.0], tmp, "analytic", {})
+    return Run("W2", v, "sph", 642, 1.0, [1.0], tmp, "analytic", {})
 
 
 def test_launcher_found_in_order_and_flavour():
@@ -58,7 +59,7 @@ def test_runner_command(tmp_path):
     two = execute.Runner(Path("/b/sphsw"), None, 2, False, print, ompi, 8).command(r, out)
     assert two == ["/usr/bin/mpirun", "-n", "2", *one]
     # the spectral model runs on one process whatever --ranks is
-    s = plan.Run("W2", r.variant, "spectral", 42, 1.0, [1.0], tmp_path, "spectral", {})
+    s = Run("W2", r.variant, "spectral", 42, 1.0, [1.0], tmp_path, "spectral", {})
     spec = execute.Runner(Path("/b/sphsw"), Path("/b/spectral"), 4, False, print, ompi, 2)
     assert spec.command(s, out)[0] == "/b/spectral"
 

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validate import classify
-from validate.classify import Tolerance
+from validate.compare import classify
+from validate.compare.classify import Tolerance
 from validate.tests import synthetic
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -145,7 +145,8 @@ def test_catalog_tolerance_widens_a_case_or_a_resolution():
 
 def test_the_catalog_entries_parse():
     """W5 and W6 widen their N10242 runs (measured in docs/compare.md)."""
-    from validate.compare import ROOT, read_catalog
+    from validate.compare.ruler import read_catalog
+    from validate.locations import ROOT
     cat = read_catalog(ROOT)
     t = classify.Tolerance()
     assert classify.tolerance_for("W6", "N10242", cat, t).relative > 1e-2
@@ -204,7 +205,7 @@ def run_file(path, h_offset=0.0, start="2026-01-01T00:00:00Z", wall=1.0):
 
 
 def test_same_files_on_run_files(tmp_path):
-    from validate.compare import same_files
+    from validate.compare.identical import same_files
     a = run_file(tmp_path / "a.nc")
     b = run_file(tmp_path / "b.nc", start="2026-02-02T00:00:00Z", wall=7.0)  # timers aside
     c = run_file(tmp_path / "c.nc", h_offset=1e-12)

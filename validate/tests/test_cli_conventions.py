@@ -14,11 +14,12 @@ from pathlib import Path
 
 import pytest
 
-from validate import progress
+from validate.campaign import progress
 from validate.version import VERSION
 
 ROOT = Path(__file__).resolve().parents[2]
-SUBCOMMANDS = ("score", "convergence", "find-reference", "campaign", "report", "compare", "bitwise")
+SUBCOMMANDS = ("score", "convergence", "find-reference", "campaign", "report", "compare", "bitwise",
+               "wave-phase", "history")
 
 
 def validate(*args):

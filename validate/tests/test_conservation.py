@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from validate import conservation
+from validate.metrics import conservation
 from validate.errors import ValidationError
-from validate.fields import Group
+from validate.files.fields import Group
 from validate.tests import synthetic as syn
 
 # Drifts are formed by one subtraction and one division of O(1) numbers:

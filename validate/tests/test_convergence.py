@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from validate import convergence
+from validate.metrics import convergence
 from validate.errors import ValidationError
 
 # Errors made exactly as C dx^p: orders come out to rounding of a few

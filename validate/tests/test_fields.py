@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from validate import fields
+from validate.files import fields
 from validate.errors import ValidationError
 from validate.tests import synthetic as syn
 

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from validate import grid, norms
+from validate.files import grid
+from validate.metrics import norms
 from validate.constants import RADIUS
 from validate.errors import ValidationError
 from validate.tests.synthetic import coords, writer_cell_area

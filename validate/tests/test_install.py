@@ -107,7 +107,7 @@ def test_installed_validate_helps_and_runs_a_campaign_from_any_folder(prefix, el
     assert m["campaign"]["commit"].startswith(head_commit())
     assert [r["status"] for r in m["runs"]] == ["PASS"]
     # runs/ in the current folder, under the installed build's commit (the
-    # metrics hold it relative to the report folder: validate/metrics_paths.py)
+    # metrics hold it relative to the report folder: validate/files/metrics_paths.py)
     run_file = (metrics.parent / m["runs"][0]["run_file"]).resolve()
     assert run_file.is_file() and run_file.is_relative_to((elsewhere / "runs" / m["campaign"]["commit_key"]).resolve())
     assert (prefix / "share" / "sphsw" / "reference" / "data" / "W5_T213.nc").is_file()
@@ -127,6 +127,8 @@ def test_pyproject_builds_a_wheel_with_the_package_and_command(tmp_path):
     with zipfile.ZipFile(wheel) as z:
         names = set(z.namelist())
         entry = z.read(f"sphsw_validate-{VERSION}.dist-info/entry_points.txt").decode()
-    assert {"validate/__main__.py", "validate/score.py", "validate/tiers.toml"} <= names
+    assert {"validate/__main__.py", "validate/metrics/score.py", "validate/tiers.toml",
+            "validate/history/command.py", "validate/report/templates/campaign.html.j2",
+            "validate/report/templates/compare.css"} <= names
     assert not any(n.startswith("validate/tests/") for n in names)
     assert "sphsw-validate = validate.__main__:console" in entry

@@ -22,7 +22,8 @@ from urllib.parse import unquote, urlparse
 import numpy as np
 import pytest
 
-from validate import report, verdict
+from validate.metrics import verdict
+from validate.report import campaign_report, figures
 from validate.tests import synthetic as syn
 from validate.tests.test_campaign_faults import campaign
 
@@ -152,18 +153,18 @@ def test_a_moved_copy_keeps_its_maps_or_says_it_cannot(folder, tmp_path):
 
 def test_figures_drawn_in_workers_are_those_drawn_inline(folder, tmp_path, monkeypatch):
     """The figures are drawn in worker processes when there are cores for them
-    (report._figure_pool); on one core, in this process: the same files, byte
+    (figures.figure_pool); on one core, in this process: the same files, byte
     for byte (Agg draws the same pixels in either), and the same pages."""
     m = json.loads((folder / "metrics.json").read_text())
     pooled, inline = tmp_path / "pooled", tmp_path / "inline"
-    monkeypatch.setattr(report.os, "sched_getaffinity", lambda pid: {0, 1})
-    with report._figure_pool() as pool:
-        assert not isinstance(pool, report._InlinePool)
-    report.write(pooled, m, base=folder)
-    monkeypatch.setattr(report.os, "sched_getaffinity", lambda pid: {0})
-    with report._figure_pool() as pool:
-        assert isinstance(pool, report._InlinePool)
-    report.write(inline, m, base=folder)
+    monkeypatch.setattr(figures.os, "sched_getaffinity", lambda pid: {0, 1})
+    with figures.figure_pool() as pool:
+        assert not isinstance(pool, figures.InlinePool)
+    campaign_report.write(pooled, m, base=folder)
+    monkeypatch.setattr(figures.os, "sched_getaffinity", lambda pid: {0})
+    with figures.figure_pool() as pool:
+        assert isinstance(pool, figures.InlinePool)
+    campaign_report.write(inline, m, base=folder)
     names = sorted(f.name for f in pooled.iterdir())
     assert names == sorted(f.name for f in inline.iterdir())
     assert sum(n.endswith(".png") for n in names) >= 3, names
@@ -196,8 +197,8 @@ def test_polar_views_for_over_the_pole_variants(tmp_path):
              "reference_kind": "analytic", "variant_parameters": {"alpha": alpha}}
         out = tmp_path / f"a{alpha:g}"
         out.mkdir()
-        assert report.over_the_pole(r) == (alpha > 1)
-        name = report.map_figure(r, out)
+        assert figures.over_the_pole(r) == (alpha > 1)
+        name = figures.map_figure(r, out)
         import matplotlib.image
         sizes[alpha] = matplotlib.image.imread(out / name).shape[0]
     assert sizes[math.pi / 2] > 1.3 * sizes[0.0]   # a row of polar views more

@@ -1,9 +1,10 @@
-"""A tier of run groups (the hard tier: run_groups.py, group_verdicts.py)
-and the report's diagnostics sections (report_diagnostics.py: the particle
-disorder over time, the remap count, W6's wave), end to end on one small
-real run: W6 at N = 642 for half a day against its group's own T42
-spectral run, with a jittered second group. Then the data taken away: the
-sections must say it is missing, never draw from nothing.
+"""A tier of run groups (the hard tier: campaign/run_groups.py,
+metrics/group_verdicts.py) and the report's diagnostics sections
+(report/diagnostics.py: the particle disorder over time, the remap count,
+W6's wave), end to end on one small real run: W6 at N = 642 for half a
+day against its group's own T42 spectral run, with a jittered second
+group. Then the data taken away: the sections must say it is missing,
+never draw from nothing.
 
 Needs the solver and the spectral model (bash tests/build.sh builds both);
 skipped with a message if they are not built. About 20-40 s.
@@ -23,7 +24,8 @@ import pytest
 
 netCDF4 = pytest.importorskip("netCDF4")
 
-from validate import group_verdicts, run_groups  # noqa: E402
+from validate.metrics import group_verdicts  # noqa: E402
+from validate.campaign import run_groups  # noqa: E402
 from validate.errors import ValidationError  # noqa: E402
 from validate.tests import synthetic as syn  # noqa: E402
 

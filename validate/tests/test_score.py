@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validate import reference
+from validate.files import reference
 from validate.__main__ import main
 from validate.errors import ValidationError
 from validate.tests import synthetic as syn

@@ -1,7 +1,7 @@
 """Scoring any model's output (issue 14, item 2): files without cell_area or
 bounds, on Gaussian or other regular grids, with other variable names and
 time units, remapped conservatively to the reference's 1-degree grid
-(validate/remap.py)."""
+(validate/files/remap.py)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import netCDF4
 import numpy as np
 import pytest
 
-from validate import fields, grid, remap
+from validate.files import fields, grid, remap
 from validate.__main__ import main
 from validate.tests import synthetic as syn
 

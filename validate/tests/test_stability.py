@@ -1,6 +1,7 @@
 import numpy as np
 
-from validate import fields, stability
+from validate.files import fields
+from validate.metrics import stability
 from validate.tests import synthetic as syn
 
 

@@ -1,0 +1,99 @@
+"""A planned run of a campaign: what it runs, where its files go, and how
+its days and variant are written on the programs' command lines and in its
+folder's name (plan.py and run_groups.py make them, execute.py runs them):
+
+    <runs>/<CASE>/<variant slug>/<N2562|T42>_<days>d/
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+# Run lengths and output days are catalog numbers or tier numbers, not
+# accumulated times: they agree exactly or differ by far more than this.
+DAYS_TOL = 1e-9
+
+
+@dataclass
+class Run:
+    case: str
+    variant: dict               # catalog variant (name, slug, alpha, perturbed, days, ...)
+    method: str                 # sph | spectral
+    n: int                      # particles or truncation
+    days: float
+    output_days: list[float]
+    folder: Path
+    reference_kind: str = "analytic"
+    catalog: dict = field(default_factory=dict)   # the case's catalog entry
+    # A tier's run group (run_groups.py): its id, the solver options it adds
+    # (e.g. --particle-set fibonacci, --jitter 0.2), and the campaign run
+    # scored as its reference instead of a stored or analytic one.
+    group: str | None = None
+    extra_args: list[str] = field(default_factory=list)
+    reference_run: "Run | None" = None
+
+    @property
+    def resolution(self) -> str:
+        return f"{'N' if self.method == 'sph' else 'T'}{self.n}"
+
+    @property
+    def run_file(self) -> Path:
+        return self.folder / "run.nc"
+
+    @property
+    def label(self) -> str:
+        return f"{self.case} {self.variant['name']} {self.resolution} {fmt_days(self.days)}d"
+
+    def cost_estimate(self) -> float:
+        """Relative cost for scheduling (largest first)."""
+        if self.method == "spectral":
+            return self.n ** 3 * self.days * 1e-4
+        return self.n ** 1.5 * self.days
+
+
+def fmt_days(d: float) -> str:
+    return f"{d:g}"
+
+
+def days_csv(days) -> str:
+    return ",".join(f"{d:g}" for d in days)
+
+
+def variant_slug(v: dict) -> str:
+    """The catalog's file-name fragment of a variant (cases/catalog.cpp
+    CatalogVariant::slug). Worked out here only for a solver older than the
+    slug in `sphsw cases --json` (fe89511 and before), which a comparison of
+    commits may run."""
+    if "slug" in v:
+        return v["slug"]
+    parts = []
+    if "alpha" in v:
+        parts.append(f"alpha{float(v['alpha']):.4g}")
+    if "perturbed" in v:
+        parts.append(f"perturbed{int(bool(v['perturbed']))}")
+    name = re.sub(r"[^A-Za-z0-9.=-]+", "_", v.get("name", "default"))
+    if v.get("parameters"):   # a variant of other parameters: its name too
+        parts.append(name)
+    return "_".join(parts) or name
+
+
+def variant_args(v: dict) -> list[str]:
+    """The options selecting a variant, the same for sphsw and sphsw-spectral."""
+    a = []
+    if "alpha" in v:
+        a += ["--alpha", repr(float(v["alpha"]))]
+    if v.get("perturbed"):
+        a += ["--perturbed"]
+    if v.get("parameters"):
+        # a variant of other case parameters (e.g. W2's "u0 doubled") is named
+        a += ["--variant", v["name"]]
+    return a
+
+
+def output_days_for(v: dict, days: float) -> list[float]:
+    out = [float(d) for d in v["output_days"] if float(d) <= days + DAYS_TOL]
+    if not out or abs(out[-1] - days) > DAYS_TOL:
+        out.append(float(days))
+    return out

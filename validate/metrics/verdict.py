@@ -1,0 +1,108 @@
+"""A campaign's verdicts from its scored runs: each case's status and
+headline, and the campaign's overall verdict, worked out here once and
+written into metrics.json (the summary printed and the report only read
+them). Each run's own status comes first (campaign/run_status.py).
+
+Statuses of a run (kept apart in the summary):
+    PASS    valid (metrics/score.py's verdict) and within every applicable threshold
+    FAIL    scored, and invalid or over a threshold (a missed threshold)
+    ERROR   failed to run or to score (non-zero exit, no output, bad file)
+    NOREF   ran, but there is no reference to score it against
+    XFAIL   FAIL of a case the catalog marks expected_failure (a run that
+            crashed or could not be scored is ERROR, always: issue 13)
+    XPASS   PASS of such a case where its thresholds applied (noted; does
+            not fail the campaign)
+
+A case is FAIL or ERROR if one of its runs is, or if a convergence table of
+its (campaign/tables.py) fails and the case is not an expected failure; the
+campaign is FAIL if any case is FAIL or ERROR, or a run group's verdict
+(metrics/group_verdicts.py) is not met.
+"""
+
+from __future__ import annotations
+
+from . import score
+
+NORMS = score.NORM_KEYS
+DRIFTS = tuple(f"{p}{n}_drift" for n in score.DRIFT_NAMES for p in ("", "max_abs_"))
+FAILING = ("FAIL", "ERROR")
+# Every row has these keys, None until scored, so that a row of a run that
+# failed to run reads like any other (the report, the CSV).
+SCORED_KEYS = ("reference", "time_days", "height_measure", *NORMS, *DRIFTS, "wall_seconds",
+               "core_seconds", "steps", "verdict", "stability", "per_time", "drift_series",
+               "provenance")
+
+
+def headline_run(rs: list[dict]) -> dict | None:
+    """The run a case's verdict judged: an SPH run the catalog's thresholds applied to
+    (one that missed them first), else the scored SPH run with the most particles
+    (longest first). The summary's headline and the report's maps are this run."""
+    sph = [r for r in rs if r["method"] == "sph" and r.get("l2_h") is not None]
+    judged = [r for r in sph if r.get("thresholds")]
+    pool = judged or sph
+    return max(pool, key=lambda r: (bool(r.get("thresholds_missed")), r["n"], r["days"]),
+               default=None)
+
+
+def case_summary(rows: list[dict], conv: list[dict], skipped: list[dict]) -> list[dict]:
+    out = []
+    order = []
+    for r in rows:
+        if r["case"] not in order:
+            order.append(r["case"])
+    for cid in order:
+        rs = [r for r in rows if r["case"] == cid]
+        counts = {}
+        for r in rs:
+            counts[r["status"]] = counts.get(r["status"], 0) + 1
+        conv_fail = [c for c in conv if c["case"] == cid and not c["pass"]]
+        xfail = any(r.get("expected_failure") for r in rs)
+        if counts.get("ERROR"):
+            status = "ERROR"
+        elif counts.get("FAIL") or (conv_fail and not xfail):
+            status = "FAIL"
+        elif counts.get("XFAIL") or (conv_fail and xfail):
+            status = "XFAIL"
+        elif counts.get("PASS") or counts.get("XPASS"):
+            status = "PASS"
+        else:
+            status = "NOREF"
+        head = headline_run(rs)
+        out.append({
+            "case": cid, "status": status, "runs": len(rs), "counts": counts,
+            "wall_seconds": sum(r.get("wall_seconds_measured") or 0.0 for r in rs),
+            "core_seconds": sum(r.get("core_seconds") or 0.0 for r in rs),
+            "headline": None if head is None else {
+                "resolution": head["resolution"], "variant": head["variant"],
+                "days": head["days"], "time_days": head["time_days"], "l2_h": head["l2_h"],
+                "energy_drift": head.get("energy_drift"),
+                "judged": bool(head.get("thresholds")),
+                "thresholds": head.get("thresholds") or {}},
+            "convergence_failures": [x for c in conv_fail for x in c["reasons"]],
+            "reasons": sorted({x for r in rs for x in r["reasons"]}
+                              | {x for r in rs if r["status"] == "NOREF" for x in r["notes"]}),
+        })
+    for s in skipped:
+        if s.get("group"):
+            continue   # a left-out group of a run-group tier: listed with the groups
+        out.append({"case": s["case"], "status": "SKIP", "runs": 0, "counts": {},
+                    "wall_seconds": 0.0, "core_seconds": 0.0, "headline": None,
+                    "convergence_failures": [], "reasons": [s["reason"]]})
+    return out
+
+
+def overall(cases: list[dict], runs: list[dict], groups: list[dict] | None = None) -> dict:
+    """The campaign's verdict: FAIL when a case is FAIL or ERROR or a run
+    group's verdict (group_verdicts.py) is not met, else PASS; the number of
+    runs by status, the failing cases and groups."""
+    counts: dict[str, int] = {}
+    for r in runs:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+    failing = [s["case"] for s in cases if s["status"] in FAILING]
+    unmet = [f"{g['id']}: {v['kind']}" for g in groups or [] for v in g["verdicts"]
+             if v["met"] is False]
+    out = {"status": "FAIL" if failing or unmet else "PASS",
+           "run_counts": dict(sorted(counts.items())), "failing_cases": failing}
+    if groups:
+        out["unmet_verdicts"] = unmet
+    return out
