@@ -20,7 +20,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 add_compile_options(-Wno-psabi)
 # No errno from the math library: nothing reads it, and a sqrt that may set
 # it is a call the compiler cannot vectorise (the pair loops,
-# docs/performance.md). Results are unchanged: IEEE sqrt is exact either way.
+# docs/measurements/performance.md). Results are unchanged: IEEE sqrt is exact either way.
 add_compile_options(-fno-math-errno)
 # No fused multiply-adds: the pair passes are compiled for several
 # instruction sets and chosen at run time (solver/base/instruction_set.hpp), and

@@ -23,7 +23,7 @@ namespace sphsw {
 using Vec3 = Eigen::Vector3d;
 
 // Physical constants shared by all cases (Williamson et al. 1992, table 1;
-// docs/cases.md).
+// docs/user/cases.md).
 namespace earth {
 inline constexpr double radius = 6.37122e6;       // a [m]
 inline constexpr double rotation_rate = 7.292e-5; // Omega [1/s]
@@ -48,7 +48,7 @@ public:
   // cases from alpha and perturbed only).
   void name_variant(const std::string& name) { options_.variant = name; }
 
-  // The parameters written as attributes (docs/file_contract.md): the
+  // The parameters written as attributes (docs/user/file_contract.md): the
   // catalog's [parameters], the options (alpha, perturbed as 0/1) and what
   // the case derives from them (derived_parameters, e.g. GAL's h0).
   std::map<std::string, double> parameters() const;
@@ -74,7 +74,7 @@ public:
 
   // Source terms of a forced case (terms().forcing; W4): F, tangent to the
   // sphere [m/s^2], added to Du/Dt, and S [m/s] added to Dh/Dt, at the point
-  // X and time t (docs/method.md, "Forcing"). Called only when
+  // X and time t (docs/design/method.md, "Forcing"). Called only when
   // terms().forcing is set.
   virtual Vec3 momentum_forcing(double /*t*/, const Vec3& /*X*/) const { return Vec3::Zero(); }
   virtual double depth_forcing(double /*t*/, const Vec3& /*X*/) const { return 0.0; }

@@ -5,7 +5,7 @@
 // and spectral-model settings. This file is its one parser; `sphsw cases
 // --json` hands the same entries to the validation layer. The fields
 // themselves (initial state, topography, exact solution) are the C++ case
-// files' (case.hpp, registry.hpp). docs/cases.md describes the format.
+// files' (case.hpp, registry.hpp). docs/user/cases.md describes the format.
 #pragma once
 
 #include <cstddef>

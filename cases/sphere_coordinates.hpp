@@ -1,4 +1,4 @@
-// Longitude, latitude and the local unit vectors of docs/cases.md ("Constants and coordinates").
+// Longitude, latitude and the local unit vectors of docs/user/cases.md ("Constants and coordinates").
 #pragma once
 
 #include "cases/case.hpp"

@@ -14,7 +14,7 @@
 // the pattern translates, so this is no solution of the shallow water
 // equations: the forcing is the residual of the unforced equations on these
 // fields (the paper's definition), so that they solve the forced equations
-// exactly. In the solver's Cartesian form (docs/method.md, "Forcing"):
+// exactly. In the solver's Cartesian form (docs/design/method.md, "Forcing"):
 //   F = P(dU/dt + (U . grad) U) + f n x U + grad_s(g h)
 //   S = dh/dt + U . grad_s h + h div_s U,   div_s U = 0 here
 // (the jet depends on latitude only and runs along the latitude circles,

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Brings the metadata of a field file written before issue 14 to the file
-contract of today (docs/file_contract.md), without touching a value:
+contract of today (docs/user/file_contract.md), without touching a value:
 
 - time: units `seconds since 2000-01-01 00:00:00` (was `... 0000-01-01 ...`),
   `calendar = standard` (was `none`), `axis = T`, and the comment naming the
@@ -39,8 +39,8 @@ TIME_UNITS = "seconds since 2000-01-01 00:00:00"
 TIME_COMMENT = "the case's t = 0 is placed at the nominal date 2000-01-01 00:00:00"
 # The same words as solver/file_contract/run_attributes.cpp method_reference().
 METHOD_REFERENCES = {
-    "sph": "Capecelatro, J. Comput. Phys. 356 (2018) 123-143 (SPH on the sphere; sphsw docs/method.md)",
-    "spectral": "sphsw spectral transform model (docs/spectral_reference.md), transforms by libsharp: "
+    "sph": "Capecelatro, J. Comput. Phys. 356 (2018) 123-143 (SPH on the sphere; sphsw docs/design/method.md)",
+    "spectral": "sphsw spectral transform model (docs/design/spectral_model.md), transforms by libsharp: "
                 "Reinecke and Seljebotn, Astron. Astrophys. 554 (2013) A112",
     "analytic": "the case's exact solution at the cell centres",
 }

@@ -2,10 +2,10 @@
 # The main job: builds sphsw (tests/build.sh installs what is missing), runs
 # the smoke tier of the verification campaign (validate/tiers.toml: every
 # available case of the catalog at the smallest rung of its ladder, to its
-# first output day, plus the spectral model at T42; about a minute on 2
-# cores) and writes the report reports/<tier>-<commit>/index.{md,html} with
+# first output day, plus the spectral model at T42; seconds of runs on 2
+# cores once built) and writes the report reports/<tier>-<commit>/index.{md,html} with
 # metrics.json and metrics.csv. Runs go to runs/<commit>/ and are reused when
-# present. Other tiers: SPHSW_TIER=standard (96 s measured on 2 idle cores on 7901118, 2026-12-24, 100 s on dcce496; 126 s on 4e2a48e, 134-227 s on earlier commits and days) or
+# present. Other tiers: SPHSW_TIER=standard (a few minutes) or
 # full; extra arguments go to the campaign (e.g. --force, --jobs 1).
 # Exit status: the campaign's (0 when no case FAILs or fails to run).
 set -euo pipefail

@@ -1,6 +1,6 @@
 """sphsw validation layer.
 
-Reads field files (docs/file_contract.md) and scores them against
+Reads field files (docs/user/file_contract.md) and scores them against
 references with the measures of Williamson et al. (1992), section 4.
 It never links or imports the solver: it talks to it only through files
 and its command line (the case catalog is `sphsw cases --json`).

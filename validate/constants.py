@@ -1,4 +1,4 @@
-"""Physical constants of the case catalog (docs/cases.md, "Constants and
+"""Physical constants of the case catalog (docs/user/cases.md, "Constants and
 coordinates"; Williamson et al. 1992, table 1), and the tolerance on the
 output times of files."""
 

@@ -2,7 +2,7 @@
 //
 //   sphsw-spectral run --case W5 --truncation 213 --days 15 --out w5.nc
 //
-// writes a field file of docs/file_contract.md (h, u, v, zeta and hs where
+// writes a field file of docs/user/file_contract.md (h, u, v, zeta and hs where
 // the case has topography) on the 1-degree grid at the output days. It runs
 // the cases whose catalog entry has a [spectral] table, with the default
 // dissipation that table names.

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Regenerates the stored spectral references in reference/data/ (issue 5;
-# docs/spectral_reference.md). Not a CI step: about an hour on one core.
+# docs/design/spectral_model.md). Not a CI step: about an hour on one core.
 # Usage: reference/spectral/regenerate_references.sh BUILD_DIR [OUT_DIR]
 # Run it from the repository root with relative paths, so that the files'
 # command_line and history name paths relative to it. The stored T213 and

@@ -1,6 +1,6 @@
 // A grid made of latitude rings of equally spaced longitudes: the Gaussian
 // transform grid of the model and the 1-degree output grid of
-// docs/file_contract.md both are one. Values are stored ring after ring
+// docs/user/file_contract.md both are one. Values are stored ring after ring
 // (value index = ring offset + longitude index), in the ring order given.
 #pragma once
 

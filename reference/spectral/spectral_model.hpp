@@ -1,7 +1,7 @@
 // The spectral transform shallow water model as one object: a case's
 // initial state at truncation T, integrated by the semi-implicit leapfrog
 // with the chosen dissipation, and its fields synthesised exactly at the
-// points of any ring grid (the 1-degree output grid of docs/file_contract.md).
+// points of any ring grid (the 1-degree output grid of docs/user/file_contract.md).
 #pragma once
 
 #include "cases/case.hpp"

@@ -70,7 +70,7 @@ struct FitWorkspace {
 // the weighted one: dense products over contiguous columns, so that they
 // vectorise (the least-squares gradient makes one fit per particle and
 // step; sample by sample, with runtime-sized matrices, it was the solver's
-// largest cost: docs/performance.md).
+// largest cost: docs/measurements/performance.md).
 template <int Degree, bool WithConstant> class LocalPolynomialFit {
 public:
   static_assert(Degree >= 1 && Degree <= 3, "degrees 1 to 3");

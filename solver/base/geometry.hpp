@@ -11,7 +11,7 @@ using Vec3 = Eigen::Vector3d;
 
 // Central angle between unit vectors. atan2 of |n_i x n_j| and n_i . n_j
 // keeps full relative precision for close particles, where acos(n_i . n_j)
-// loses half the digits (docs/method.md).
+// loses half the digits (docs/design/method.md).
 inline double central_angle(const Vec3& ni, const Vec3& nj) {
   return std::atan2(ni.cross(nj).norm(), ni.dot(nj));
 }

@@ -3,7 +3,7 @@
 // a radian at the resolutions run (the time step follows the spacing). By
 // their Taylor series, without a branch or a call, so that the loops over
 // the particles vectorise; the library's sincos was a tenth of a W6 step
-// (perf, docs/performance.md) at three calls per particle.
+// (perf, docs/measurements/performance.md) at three calls per particle.
 //
 // For |x| <= small_angle_bound the series through x^13 (sin) and x^14 (cos)
 // are exact to round-off: the first omitted terms, x^15 / 15! and

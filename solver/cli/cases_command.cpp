@@ -1,6 +1,6 @@
 // sphsw cases: the catalog (cases/*.toml) as a table, or as JSON for
 // machines: every field of every entry as cases/catalog.cpp reads it (the
-// validation layer's one way to the catalog; docs/cases.md lists the keys).
+// validation layer's one way to the catalog; docs/user/cases.md lists the keys).
 #include "solver/cli/commands.hpp"
 
 #include "cases/catalog.hpp"

@@ -28,8 +28,10 @@ int main(int argc, char** argv) {
   };
   int status = 0;
   {
-    CLI::App app{"sphsw: purely Lagrangian SPH for the shallow water equations on a rotating sphere\n"
-                 "(Capecelatro 2018), with the standard test cases of Williamson et al. (1992)."};
+    CLI::App app{"sphsw: SPH for the shallow water equations on a rotating sphere, descended from the purely\n"
+                 "Lagrangian method of Capecelatro (2018); the default scheme remaps the flow onto a fixed\n"
+                 "reference set every 10 steps (--remap-every 0: purely Lagrangian). With the standard test\n"
+                 "cases of Williamson et al. (1992)."};
     app.require_subcommand(1);
     app.set_version_flag("--version", sphsw::format::version_text("sphsw"), "version, git commit and build type");
     std::map<std::string, sphsw::cli::Command> commands;

@@ -220,7 +220,7 @@ void execute(ResolvedRun& run, Simulation& sim, RunRecorder& recorder, bool talk
   out.summary = drive(sim, recorder, schedule, progress, checkpoint);
 }
 
-// The run file's attributes (docs/file_contract.md, "Run files").
+// The run file's attributes (docs/user/file_contract.md, "Run files").
 format::Attributes record(const ResolvedRun& run, const Simulation& sim, const RunOutcome& out,
                           const std::string& restart) {
   format::Attributes a;
@@ -249,7 +249,7 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   return a;
 }
 
-// Exit status of a run that blew up (README, docs/solver.md).
+// Exit status of a run that blew up (docs/user/command_line.md, docs/design/solver.md).
 constexpr int exit_unstable = 3;
 
 // A run that failed the stability check: nothing at --out (it is written

@@ -73,7 +73,7 @@ void write_contents(int ncid, const FieldFile& f) {
 
   // The test cases have no date: the case's t = 0 is put at a nominal
   // reference date, so that xarray, cdo and ncview decode time with no
-  // option (docs/file_contract.md); the values stay seconds since start.
+  // option (docs/user/file_contract.md); the values stay seconds since start.
   const int v_time = define_variable(ncid, "time", NC_DOUBLE, {dim_time}, time_units, "time since start");
   put_text(ncid, v_time, "standard_name", "time");
   put_text(ncid, v_time, "calendar", time_calendar);

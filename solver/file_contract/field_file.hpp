@@ -1,4 +1,4 @@
-// Writer for the field files of docs/file_contract.md (a run's output or a stored
+// Writer for the field files of docs/user/file_contract.md (a run's output or a stored
 // reference): netCDF-4, CF-1.8, dimensions (time, lat, lon) on a LatLonGrid.
 //
 // Nothing appears at the final path unless the write completed: the file is
@@ -17,7 +17,7 @@
 namespace sphsw::format {
 
 // Time of every field file: seconds since the case's start, put at a
-// nominal date so that CF readers decode it (docs/file_contract.md).
+// nominal date so that CF readers decode it (docs/user/file_contract.md).
 inline constexpr const char* time_units = "seconds since 2000-01-01 00:00:00";
 inline constexpr const char* time_calendar = "standard";
 

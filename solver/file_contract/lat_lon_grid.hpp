@@ -1,4 +1,4 @@
-// The common output grid of docs/file_contract.md: 1-degree, cell-centred,
+// The common output grid of docs/user/file_contract.md: 1-degree, cell-centred,
 // lat = -89.5..89.5, lon = 0.5..359.5, with exact spherical cell areas.
 #pragma once
 

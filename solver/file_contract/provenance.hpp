@@ -1,4 +1,4 @@
-// Provenance attributes that every field file carries (docs/file_contract.md):
+// Provenance attributes that every field file carries (docs/user/file_contract.md):
 // commit and dirty flag, compiler and flags, library versions, ranks, host,
 // UTC start and end, wall seconds, command line and CF history.
 //

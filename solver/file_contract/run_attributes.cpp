@@ -9,9 +9,9 @@ namespace {
 // The paper (or page) that describes the method behind a file's values.
 std::string method_reference(const std::string& method) {
   if (method == "sph")
-    return "Capecelatro, J. Comput. Phys. 356 (2018) 123-143 (SPH on the sphere; sphsw docs/method.md)";
+    return "Capecelatro, J. Comput. Phys. 356 (2018) 123-143 (SPH on the sphere; sphsw docs/design/method.md)";
   if (method == "spectral")
-    return "sphsw spectral transform model (docs/spectral_reference.md), transforms by libsharp: "
+    return "sphsw spectral transform model (docs/design/spectral_model.md), transforms by libsharp: "
            "Reinecke and Seljebotn, Astron. Astrophys. 554 (2013) A112";
   return "the case's exact solution at the cell centres";
 }

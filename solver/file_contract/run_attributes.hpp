@@ -1,7 +1,7 @@
 // The global attributes that name what a field file holds, written by one
 // function for every writer (the SPH solver, the spectral model, the
 // analytic reference writer), so that they name them alike
-// (docs/file_contract.md, "Global attributes"): the case and its
+// (docs/user/file_contract.md, "Global attributes"): the case and its
 // parameters, the method and resolution, and for a run its end.
 #pragma once
 

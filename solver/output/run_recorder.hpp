@@ -1,6 +1,6 @@
 // Collects what a run writes: grid fields and particle snapshots at each
 // output time and the diagnostics series, then writes the run file
-// (docs/file_contract.md: field file plus groups "particles" and "diagnostics").
+// (docs/user/file_contract.md: field file plus groups "particles" and "diagnostics").
 #pragma once
 
 #include "solver/simulation/diagnostics.hpp"

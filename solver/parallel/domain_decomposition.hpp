@@ -6,7 +6,7 @@
 // equal particle counts. A curve in 3D treats the sphere without
 // coordinates, so the poles are not special: the runs are compact patches
 // everywhere, where an ordering in longitude and latitude would give wedges
-// that all meet at each pole (docs/parallel.md).
+// that all meet at each pole (docs/design/parallel.md).
 //
 // Every rank computes the same decomposition from the same global cell
 // counts, with integer arithmetic only, so no rank has to be told it.

@@ -1,5 +1,5 @@
 // The owned particles' motion between force evaluations: the kick and the
-// drift of the kick-drift-kick step (docs/method.md, the entries of this
+// drift of the kick-drift-kick step (docs/design/method.md, the entries of this
 // file and of simulation.cpp). The per-particle formulas are templates on
 // the number type, double or Lanes (eight particles at once,
 // simd_lanes.hpp), so that the loops over the particle arrays run on whole

@@ -3,7 +3,7 @@
 //
 // Why: a shearing flow carries the particles into an arrangement on which
 // every SPH sum, and after a few days even the least-squares fits, lose
-// accuracy; the W6 study of docs/solver.md measures it. Every K steps the
+// accuracy; the W6 study of docs/measurements/accuracy.md measures it. Every K steps the
 // depth and velocity are reconstructed at the reference set (the initial
 // set: quasi-uniform, or jittered with --jitter) by quadratic MLS
 // (mls_reconstruction.hpp), whose error

@@ -1,5 +1,5 @@
 // Global invariants and bounds, one record per diagnostic step
-// (docs/file_contract.md, group "diagnostics").
+// (docs/user/file_contract.md, group "diagnostics").
 #pragma once
 
 #include "solver/particles/particle_arrays.hpp"

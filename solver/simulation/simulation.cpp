@@ -390,7 +390,7 @@ bool Simulation::update_pairs(bool want_vorticity, std::vector<double>* divergen
   }
   PairGeometry& g = at_reference ? reference_pairs_ : geometry_;
   // Cubic: at N = 10242 it cut the initial W6 pressure-gradient error from
-  // 1.0e-2 (corrected SPH) to 5.0e-5 (docs/solver.md).
+  // 1.0e-2 (corrected SPH) to 5.0e-5 (docs/measurements/accuracy.md).
   constexpr int gradient_degree = 3;
   if (weights_only) {
     // What pair_forces() then reads (its least-squares loop) and the fit
@@ -675,7 +675,7 @@ void Simulation::step(double dt, bool want_vorticity) {
     // and at (x^(n+1), t^(n+1)) before the second's, the second half being
     // the first's adjoint, so that h^(n+1) = (h^n e^(-D^n dt/2) + (dt/2)
     // (S^n + S^(n+1))) e^(-D^(n+1) dt/2): second order like the unforced
-    // update (docs/method.md, "Forcing").
+    // update (docs/design/method.md, "Forcing").
     exchange_->update_ghosts({{&p_.u, 1}, {&p_.v, 1}, {&p_.w, 1}});
     carry_depth(0.5 * dt, time_, false);
   }

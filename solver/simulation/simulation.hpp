@@ -1,7 +1,7 @@
 // One SPH shallow-water run of a case: particles, their neighbours, the
 // forces and the constrained time integrator.
 //
-// Equations (docs/method.md, Cartesian form with the multiplier eliminated):
+// Equations (docs/design/method.md, Cartesian form with the multiplier eliminated):
 //   Dh/Dt = -h div_s u            (carried along the path with the least-squares
 //                                  divergence, or the summation depth h_i = sum m_j W_ij)
 //   Du/Dt = -f n x u - g grad_s(h + hs) - (|u|^2/a^2) X
@@ -21,7 +21,7 @@
 // integral sum m_i is conserved exactly; the grid interpolation takes V_i
 // from volumes() since m_i / h_i is undefined where h_i = 0.
 //
-// In parallel (docs/parallel.md) each rank owns the particles of its cells
+// In parallel (docs/design/parallel.md) each rank owns the particles of its cells
 // of the domain decomposition and holds ghost copies of the others' within
 // the search radius. Every pair sum runs over neighbours in global-id order
 // and every global sum is reproducible_sums(), so the state is bitwise the
@@ -65,7 +65,7 @@ struct SimulationSettings {
   // pattern of its 20 faces (zonal wavenumbers near 5, whatever the set's
   // orientation), which seeds the Galewsky jet's barotropic instability:
   // unperturbed GAL, N = 10242, day 5 l2(h) 1.0e-2 icosahedral (also
-  // rotated off the poles), 2.6e-4 Fibonacci (docs/solver.md).
+  // rotated off the poles), 2.6e-4 Fibonacci (docs/measurements/accuracy.md).
   PointSetKind point_set = PointSetKind::fibonacci;
   // Disorder of the initial (and remap) set: each particle moved by this
   // fraction of the mean spacing (particle_set.hpp jittered_points).

@@ -17,7 +17,7 @@ namespace sphsw {
 // in the tangent-plane coordinates at i (local_polynomial_fit.hpp), weights
 // W(r_ij). Consistent to O(H^degree) for any regular arrangement, unlike
 // the SPH sums, whose error at a fixed neighbour count does not shrink once
-// the particles are disordered (docs/solver.md). Fills geometry.gx/gy/gz.
+// the particles are disordered (docs/design/solver.md). Fills geometry.gx/gy/gz.
 // The fits run eight particles at a time on the instruction set in use
 // (instruction_set.hpp); the overload with 'set' names it (the results are
 // the same on every set, to the bit).

@@ -3,7 +3,7 @@
 // over particle pairs lives in solver/sph/ (and nowhere else), over the
 // contiguous arrays of Particles and the CSR NeighbourList.
 //
-// Notation of docs/method.md: n = X / a, r_ij the great-circle distance,
+// Notation of docs/design/method.md: n = X / a, r_ij the great-circle distance,
 // grad_i W_ij = W'(r_ij) t_ij with t_ij the unit tangent at i pointing away
 // from j. With c = n_i . n_j and s = |n_i x n_j|, t_ij = (c n_i - n_j) / s,
 // so grad_i W_ij = q_ij e_ij with q_ij = W'(r_ij) / s_ij, e_ij = c n_i - n_j.

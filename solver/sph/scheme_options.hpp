@@ -1,7 +1,7 @@
 // The named numerical choices of the SPH discretisation and their defaults
 // (the member initialisers below are the only defaults). Each is an option
 // of the option table (solver/run/run_settings.hpp), so a campaign can compare
-// them: each is a named, documented option (docs/method.md).
+// them: each is a named, documented option (docs/design/method.md).
 #pragma once
 
 #include "solver/approximation/kernel.hpp"
@@ -37,7 +37,7 @@ inline const Names<PressureGradient> pressure_gradients{"pressure gradient",
 enum class DepthEquation {
   // h_i = sum_j m_j W_ij: the SPH density. On a disordered set its implied
   // divergence carries a zeroth-order error that does not shrink with N
-  // (docs/solver.md, the W6 study).
+  // (docs/measurements/accuracy.md, the W6 study).
   summation,
   // Dh/Dt = -h div_s u integrated along the particle path, with the
   // least-squares divergence; the mass m_i = h_i V_i of each particle stays
@@ -55,7 +55,7 @@ enum class RemapInterpolation {
   // the support than polynomial terms it is a smoothing fit, not an
   // interpolation, so every remap damps the flow by its bias R f - f
   // (O(H^4) even on a regular set: the quartic term). The bias, not the
-  // polynomial degree, set W6's and GAL's error (docs/solver.md).
+  // polynomial degree, set W6's and GAL's error (docs/design/solver.md).
   mls,
   // Tukey's twicing (Exploratory Data Analysis, 1977), the first step of an
   // iterated MLS: R (2 f - S f), with S the same fit evaluated at the flow's
@@ -71,7 +71,7 @@ inline const Names<RemapInterpolation> remap_interpolations{
 enum class OutputReconstruction {
   // Quadratic moving least squares (first-order consistent and exact for
   // quadratics): at N = 10242 it cuts W1's interpolation error 7x against
-  // Shepard (docs/solver.md).
+  // Shepard (docs/design/solver.md).
   mls,
   // The same with Tukey's twicing (RemapInterpolation::twicing): MLS of
   // 2 f - S f, S the fit at the particles themselves.
@@ -112,7 +112,7 @@ struct SchemeOptions {
   DepthEquation depth = DepthEquation::continuity;
   // Steps between remappings of the flow onto the reference particle set
   // (solver/remap/remapping.hpp; 0: never, purely Lagrangian). Between two, the
-  // particles carry the flow. 10 by the W6 measurements of docs/solver.md:
+  // particles carry the flow. 10 by the W6 measurements of docs/design/solver.md:
   // 20 was more accurate over 3 days but 40 went unstable by day 0.6.
   int remap_every = 10;
   // Degree of the moving-least-squares polynomial that carries h + hs and u
@@ -151,7 +151,7 @@ struct SchemeOptions {
 };
 
 // The default scheme until the least-squares, continuity and remapping
-// scheme replaced it (docs/solver.md): summation depth, corrected gradient,
+// scheme replaced it (docs/design/solver.md): summation depth, corrected gradient,
 // switched viscosity, no remapping, Shepard output. Kept for comparisons and
 // for the tests of its own properties.
 inline SchemeOptions summation_sph_scheme(PressureGradient gradient = PressureGradient::corrected) {

@@ -1,6 +1,6 @@
 // Benchmark (prints figures; asserts nothing): the pair passes of the
 // default scheme one by one, and the cost of a whole step, for W6 at the
-// given N (docs/performance.md explains the columns and the roofline).
+// given N (docs/measurements/performance.md explains the columns and the roofline).
 //   build/tests/pair_loop_benchmark [N ...]     (default 10242 40962)
 //
 // Passes, on the state after 5 steps:

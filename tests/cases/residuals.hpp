@@ -10,7 +10,7 @@
 //   (u . grad) U = sum_k (u . e_k) D_k U     (ambient; its normal part is the
 //                                            centripetal -|u|^2/a n, removed by P)
 //   zeta       = e2 . D_1 U - e1 . D_2 U
-// Momentum (Cartesian form, docs/method.md, tangent part):
+// Momentum (Cartesian form, docs/design/method.md, tangent part):
 //   R_u = P(dU/dt + (U . grad) U) + f n x U + g grad_s(h + hs),  f = 2 Omega_vec . n
 // Continuity: R_h = dh/dt + div_s(h U). Advection (W1): R_h = dh/dt + U . grad_s h.
 // A forced case (terms().forcing, W4) solves the forced equations: its

@@ -6,7 +6,7 @@ check to OUT.last-good.nc (a run file with completed = 0 that --restart
 continues), leaves --out alone and exits 3.
 
 Two honest ways to blow this solver up, both in the catalog's option space:
-GAL perturbed at 642 particles with the summation scheme (docs/solver.md)
+GAL perturbed at 642 particles with the summation scheme (docs/design/solver.md)
 and no viscosity, eta 0.8 and CFL 2 grows NaN before day 1 (also used by
 tests/mpi/test_cases_rank_counts.sh); a
 contact repulsion 100 times the pressure force at CFL 2 throws particles at

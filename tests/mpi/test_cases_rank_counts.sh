@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every case and scheme variant keeps the guarantee (docs/parallel.md): at
+# Every case and scheme variant keeps the guarantee (docs/design/parallel.md): at
 # N = 2562 for one day, a run on 3 ranks equals the run on 1 rank bitwise in
 # its values, and a run restarted at day 0.5 on 2 ranks equals the unsplit
 # run at the common times. Covers what the W6 acceptance test does not:

@@ -3,7 +3,7 @@
 // (mls_reconstruction.hpp) and the remapping (remapping.hpp). Each is
 // checked against an exact field on the sphere at N = 2562 and 10242 and
 // must converge at its design order in H (H halves when N quadruples): the
-// property the SPH sums lack on disordered sets (docs/solver.md).
+// property the SPH sums lack on disordered sets (docs/design/solver.md).
 #include "solver/base/geometry.hpp"
 #include "solver/approximation/kernel.hpp"
 #include "solver/approximation/mls_reconstruction.hpp"

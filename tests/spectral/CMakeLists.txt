@@ -1,6 +1,6 @@
 # Tests of the spectral transform reference model (issue 5). The long
 # verification runs are convergence_study.py, a documented command
-# (docs/spectral_reference.md), not ctest.
+# (docs/design/spectral_model.md), not ctest.
 add_executable(spectral_tests
   test_harmonic_transform.cpp
   test_steady_states.cpp

@@ -2,7 +2,7 @@
 """Long verification runs of the spectral reference model (issue 5), not a
 ctest: truncation and time-step convergence of W5 (day 15) and W6 (day 14),
 time-step convergence of LSB (T63, day 5), and the comparison with the
-STSWM peer fields. Prints markdown tables; docs/spectral_reference.md
+STSWM peer fields. Prints markdown tables; docs/design/spectral_model.md
 quotes them.
 
   nice -n 10 /usr/bin/python3 tests/spectral/convergence_study.py \

@@ -1,5 +1,5 @@
 // The case formulas checked against the model's equations, independently
-// of docs/cases.md: an exact solution must make the model's tendencies
+// of docs/user/cases.md: an exact solution must make the model's tendencies
 // equal its time derivative, and GAL's h0 must give a 10 km mean depth.
 #include "cases/registry.hpp"
 #include "reference/spectral/shallow_water_dynamics.hpp"

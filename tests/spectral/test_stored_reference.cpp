@@ -1,7 +1,7 @@
 // A quick rerun against a stored low-truncation reference: the model and
 // its output path (synthesis on the 1-degree grid) still reproduce what
 // reference/data/spectral_rerun_W5_T42.nc holds. Regenerate that file with the
-// command in docs/spectral_reference.md when the model changes on purpose.
+// command in docs/design/spectral_model.md when the model changes on purpose.
 #include "reference/spectral/spectral_model.hpp"
 #include "tests/support/validate_score.hpp"
 #include "cases/registry.hpp"

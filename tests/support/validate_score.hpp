@@ -1,6 +1,6 @@
 // Errors of a test's fields against a case's exact solution, measured by
 // the validation layer itself: both are written as field files
-// (docs/file_contract.md) and scored with `python3 -m validate score`, so
+// (docs/user/file_contract.md) and scored with `python3 -m validate score`, so
 // the C++ tests use the one implementation of Williamson's norms
 // (validate/metrics/norms.py) and go through the file contract as every run does.
 // Needs the compile definition SPHSW_SOURCE_DIR (the project root).

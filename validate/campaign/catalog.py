@@ -4,7 +4,7 @@ The catalog is the TOML files in cases/, and cases/catalog.cpp is their one
 parser; this module asks the solver for the parsed entries
 (`sphsw cases --json [--catalog DIR]`), so that the validation layer and
 the solver can never read a case differently, and talks to it only through
-its command line. Each entry is a dict with the keys of docs/cases.md
+its command line. Each entry is a dict with the keys of docs/user/cases.md
 ("sphsw cases --json"): id, title, source, file, reference, available,
 reason, physics, parameters, days, output_days, ladder, variants (name,
 slug, alpha, perturbed, days, output_days, reference: every one filled in),

@@ -15,7 +15,7 @@ Its steps, one module each (this one strings them together):
     tables.py       convergence tables, metrics.csv
     report/         the report: reports/<campaign-id>/index.{md,html}
 
-then writes metrics.json (docs/file_contract.md, "Metrics files") and
+then writes metrics.json (docs/user/file_contract.md, "Metrics files") and
 prints a PASS/FAIL summary with one row per case (summary.py).
 """
 

@@ -107,7 +107,7 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
     if r.catalog.get("physics", {}).get("forcing"):
         # The catalog says the case has source terms (W4): its invariants are
         # not conserved by the equations, so their drifts are reported as
-        # measures of the run, not of conservation (docs/cases.md, "W4").
+        # measures of the run, not of conservation (docs/user/cases.md, "W4").
         row["forced"] = True
         row["notes"].append("forced case (catalog physics.forcing): the invariants' drifts include "
                             "what the sources add; not a conservation measure")

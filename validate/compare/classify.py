@@ -30,7 +30,7 @@ serves all: base b and head h agree to round-off when
 
     |h - b| <= RELATIVE * max(|b|, |h|) + ABSOLUTE.
 
-Both were set from a measurement (docs/compare.md): one commit built with
+Both were set from a measurement (docs/user/compare.md): one commit built with
 and without FMA contraction (SPHSW_NATIVE=ON), every run of the smoke and
 standard tiers, every metric compared. ABSOLUTE is a floor for metrics
 that are round-off themselves (the SPH mass drift, ~1e-15; the spectral
@@ -65,7 +65,7 @@ from dataclasses import dataclass, field
 from ..metrics.conservation import INVARIANTS
 from ..metrics.score import NORM_KEYS
 
-# Measured (docs/compare.md, FMA on/off, smoke and standard tiers): the largest
+# Measured (docs/user/compare.md, FMA on/off, smoke and standard tiers): the largest
 # change of a round-off-sized metric, 2.3e-13 (44x below ABSOLUTE), and the
 # largest relative change outside the catalog's wider entries, 4.3e-8 (23x
 # below RELATIVE).

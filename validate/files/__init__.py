@@ -1,4 +1,4 @@
-"""The files the validation layer reads: field files (docs/file_contract.md,
+"""The files the validation layer reads: field files (docs/user/file_contract.md,
 or another model's output), their grids and the conservative remap between
 grids, the stored references, and the paths a metrics.json holds.
 

@@ -1,4 +1,4 @@
-"""Reading field files and run files (docs/file_contract.md).
+"""Reading field files and run files (docs/user/file_contract.md).
 
 read(path) returns a FieldFile with everything the scorers need, checked:
 the file exists and is netCDF; latitude and longitude coordinates (lat/lon,

@@ -1,6 +1,6 @@
 """The common longitude-latitude grid and its exact cell areas.
 
-docs/file_contract.md: the 1-degree cell-centred grid, lat = -89.5 .. 89.5 (180),
+docs/user/file_contract.md: the 1-degree cell-centred grid, lat = -89.5 .. 89.5 (180),
 lon = 0.5 .. 359.5 (360). Finer regular grids are accepted by the reader
 (the 1-degree one is the one every method is measured on).
 

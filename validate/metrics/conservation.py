@@ -26,7 +26,7 @@ from ..constants import DAY
 from ..errors import ValidationError
 from ..files.fields import Group
 
-# Names in the diagnostics group (see README.md "File contract").
+# Names in the diagnostics group (docs/user/file_contract.md).
 SCALAR_INVARIANTS = ("mass", "energy", "enstrophy")
 ANGULAR_MOMENTUM = ("angular_momentum_x", "angular_momentum_y", "angular_momentum_z")
 INVARIANTS = SCALAR_INVARIANTS + ("angular_momentum",)

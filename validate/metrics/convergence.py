@@ -46,11 +46,11 @@ ORDER_MAX = 12.0
 # Errors at or below this are rounding: double precision (eps 2.2e-16) over
 # 1e3-1e4 time steps and a 64800-cell quadrature accumulates up to ~1e-12
 # relative; the smallest discretisation error of any catalog run is ~1e-5
-# (W2, N = 40962: 9.7e-5; docs/solver.md).
+# (W2, N = 40962: 9.7e-5; docs/measurements/accuracy.md).
 ROUNDOFF = 1e-12
 
 # A ladder of rungs 4x apart in N (dx halved) measures the order of W2 as
-# 2.0 (docs/solver.md: 1.61e-3, 3.87e-4, 9.65e-5, orders 2.06, 2.00). 0.5
+# 2.0 (docs/measurements/accuracy.md: 1.61e-3, 3.87e-4, 9.65e-5, orders 2.06, 2.00). 0.5
 # below the expected order still passes that scatter and fails a scheme that
 # has dropped to first order.
 ORDER_SLACK = 0.5

@@ -14,7 +14,7 @@ on cos 4 lambda and sin 4 lambda over the band 20-60 degrees of each
 hemisphere (area-weighted): the wave's depth signal is largest there. The
 amplitude ratio against the reference is the measure that separates a
 phase error (ratio ~1, phase off) from a wave that is damped or destroyed
-(ratio falling), which is how the W6 study of docs/solver.md read the
+(ratio falling), which is how the W6 study of docs/measurements/accuracy.md read the
 summation scheme's error.
 """
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """The report's figures of how a run went, read from the run files (issue
 10): the particle arrangement's disorder over time (the diagnostics group's
 kernel_sum_rms/max, first_moment_rms/max, spacing_min_over_mean, measured
-before a remap on the steps that have one: docs/file_contract.md), how often
+before a remap on the steps that have one: docs/user/file_contract.md), how often
 the particles were remapped (run attributes remaps and remap_every), and
 W6's wavenumber-4 wave over time (metrics/wave_phase.py) against its
 reference and the analytic angular speed.

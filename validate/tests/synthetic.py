@@ -1,5 +1,5 @@
 """Synthetic field and run files for the tests, in the layout of
-docs/file_contract.md and of reference/format/field_file.cpp (the C++
+docs/user/file_contract.md and of reference/format/field_file.cpp (the C++
 writer): dims time/lat/lon/bnds, time, days, lat, lon, lat_bnds, lon_bnds,
 cell_area, h/u/v[/zeta] (time, lat, lon), hs (lat, lon), global
 attributes, and for run files the groups particles and diagnostics.

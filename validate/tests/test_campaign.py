@@ -138,7 +138,7 @@ def test_metrics_norms_agree_with_independent_recomputation(smoke):
     checked = 0
     for r in m["runs"]:
         for p in r["per_time"]:
-            # paths in metrics.json are relative to its folder (docs/file_contract.md)
+            # paths in metrics.json are relative to its folder (docs/user/file_contract.md)
             want = _recompute(rep / r["run_file"], rep / r["reference"], p["time_days"])
             for k, v in want.items():
                 assert p[k] == pytest.approx(v, rel=1e-10, abs=0), (r["case"], k)

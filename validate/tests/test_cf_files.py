@@ -173,7 +173,7 @@ def test_run_file_records_portable_paths_and_per_rank_numbers(written):
 
 def test_time_dependent_variables_are_deflated_one_chunk_per_time(written):
     # A reader of one time (ncview, cdo seltimestep, xarray isel) inflates
-    # that time alone (docs/file_contract.md); every writer's file, groups
+    # that time alone (docs/user/file_contract.md); every writer's file, groups
     # included. Each file has two output times, so a whole-variable chunk
     # (the netCDF default) would fail.
     for kind, path in written.items():

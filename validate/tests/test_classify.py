@@ -144,7 +144,7 @@ def test_catalog_tolerance_widens_a_case_or_a_resolution():
 
 
 def test_the_catalog_entries_parse():
-    """W5 and W6 widen their N10242 runs (measured in docs/compare.md)."""
+    """W5 and W6 widen their N10242 runs (measured in docs/user/compare.md)."""
     from validate.compare.ruler import read_catalog
     from validate.locations import ROOT
     cat = read_catalog(ROOT)

@@ -29,7 +29,7 @@ pytestmark = pytest.mark.skipif(not shutil.which("git") or not shutil.which("cma
 
 FAKE_SOLVER = r'''#!/usr/bin/python3
 """A fake sphsw: `run` and `reference` write files of the file contract;
-`cases --json` prints the catalog as the real one does (docs/cases.md); a
+`cases --json` prints the catalog as the real one does (docs/user/cases.md); a
 run applies the catalog's [solver] settings itself, refusing unknown ones."""
 import argparse, datetime, json, os, sys, tomllib
 from pathlib import Path

@@ -87,7 +87,7 @@ def test_roundoff_is_said_not_turned_into_an_order():
 
 
 @pytest.mark.parametrize("errors, expected, verdict", [
-    ((1.61e-3, 3.87e-4, 9.65e-5), 2.0, "pass"),      # W2, docs/solver.md: order 2.03
+    ((1.61e-3, 3.87e-4, 9.65e-5), 2.0, "pass"),      # W2, docs/measurements/accuracy.md: order 2.03
     ((1.00e-2, 6.56e-3, 5.90e-3), 2.0, "FAIL"),      # W3 pi/3 saturating: order 0.38
     ((1.0e-2, 1.0e-2 * 0.5, 1.0e-2 * 0.25), 2.0, "FAIL"),   # first order
     ((1.00e-2, 6.56e-3, 5.90e-3), None, "measured"),

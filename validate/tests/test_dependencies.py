@@ -49,6 +49,6 @@ def test_every_development_package_is_used_by_the_build():
 
 
 def test_fftw_is_gone():
-    # libsharp does its own FFTs (docs/spectral_reference.md); nothing else transforms.
+    # libsharp does its own FFTs (docs/design/spectral_model.md); nothing else transforms.
     assert not any("fftw" in p for p in installed_packages())
     assert "fftw" not in cmake_text().lower()

@@ -14,7 +14,7 @@ Wendland C2 weights and support 2H:
                  so no O(H^2) curvature bias)
 and prints the normalised l1, l2, linf against the reference file.
 
-    python3 docs/experiments/w1_reconstruction.py RUN.nc REFERENCE.nc
+    python3 docs/measurements/experiments/w1_reconstruction.py RUN.nc REFERENCE.nc
 
 Measured (issue 3, W1 alpha = pi/2, N = 10242, eta 1.5, then the default;
 W1's catalog now sets eta 1.0; day 12):
