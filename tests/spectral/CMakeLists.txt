@@ -36,3 +36,12 @@ add_test(NAME spectral_cli_help COMMAND sphsw-spectral run --help)
 add_test(NAME spectral_cli_w2_run COMMAND sphsw-spectral run --case W2 --truncation 21 --days 1 --quiet
          --out ${CMAKE_CURRENT_BINARY_DIR}/w2_T21.nc)
 set_tests_properties(spectral_cli_help spectral_cli_w2_run PROPERTIES LABELS unit)
+
+# The cross-model test: sphsw-spectral at NCAR STSWM's settings against
+# STSWM's own T213 fields (tests/spectral/stswm/), W5 day 5 and W6 day 7.
+# About two minutes on one core.
+add_test(NAME spectral_agrees_with_stswm
+         COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q -s ${CMAKE_CURRENT_SOURCE_DIR}/test_stswm_agreement.py)
+set_tests_properties(spectral_agrees_with_stswm PROPERTIES
+                     ENVIRONMENT "SPHSW_SPECTRAL=$<TARGET_FILE:sphsw-spectral>;OMP_NUM_THREADS=1"
+                     TIMEOUT 900 LABELS "spectral;slow")
