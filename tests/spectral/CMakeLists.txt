@@ -45,3 +45,11 @@ add_test(NAME spectral_agrees_with_stswm
 set_tests_properties(spectral_agrees_with_stswm PROPERTIES
                      ENVIRONMENT "SPHSW_SPECTRAL=$<TARGET_FILE:sphsw-spectral>;OMP_NUM_THREADS=1"
                      TIMEOUT 900 LABELS "spectral;slow")
+
+# The error estimate of a stored reference (reference/spectral/reference_error.py)
+# against the actual error, on a small W5 ladder. About 30 s.
+add_test(NAME spectral_reference_error_estimate
+         COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/test_reference_error.py)
+set_tests_properties(spectral_reference_error_estimate PROPERTIES
+                     ENVIRONMENT "SPHSW_SPECTRAL=$<TARGET_FILE:sphsw-spectral>;OMP_NUM_THREADS=1"
+                     TIMEOUT 600 LABELS "spectral;slow")
