@@ -216,8 +216,8 @@ def write(reference: Path, out_path: Path, est: dict, ladder_attrs: dict[str, di
             for key, values in est["orders"].items():
                 v = g.createVariable(f"{key}_order", "f8", ("time",))
                 v.units = "1"
-                v.long_name = f"observed {key.split('_')[1]} order of {key.split('_')[0]} (l2; NaN: none observed)"
-                v[:] = values
+                v.long_name = f"observed {key.split('_')[1]} order of {key.split('_')[0]} (l2; 0: none observed)"
+                v[:] = [x if math.isfinite(x) else 0.0 for x in values]  # finite: no NaN in a reference
             for key, notes in est["notes"].items():
                 g.setncattr(f"{key}_order_note", "; ".join(notes))
             history = f.getncattr("history") if "history" in f.ncattrs() else ""

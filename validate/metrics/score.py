@@ -35,13 +35,14 @@ import numpy as np
 from ..constants import TIME_TOL_DAYS
 from ..errors import ValidationError
 from ..files import fields, reference
-from . import conservation, norms, stability
+from . import conservation, norms, stability, uncertainty
 
 PROVENANCE_KEYS = ("git_commit", "git_dirty", "compiler", "build_type", "compiler_flags",
                    "mpi_library", "netcdf_library", "ranks", "host", "start_utc", "end_utc",
                    "wall_seconds", "core_seconds", "command_line", "time_step", "dt")
 
 NORM_KEYS = tuple(f"{n}_{q}" for q in ("h", "wind", "zeta") for n in ("l1", "l2", "linf"))
+UNCERTAINTY_PREFIXES = ("reference_error_", "interpolation_error_", "uncertainty_", "at_reference_accuracy_")
 DRIFT_NAMES = conservation.INVARIANTS
 
 
@@ -118,7 +119,7 @@ def score(run_path, reference_path=None, time_days: float | None = None,
     reference's (fields.remapped)."""
     run = fields.read(run_path, names, time_days)
     run_indices = _scored_indices(run, time_days)
-    run, ref, notes = _comparable_reference(run, reference_path, reference_dir, run_indices)
+    run, ref, notes, remapped = _comparable_reference(run, reference_path, reference_dir, run_indices)
     pairs = _time_pairs(run, ref, run_indices)
     reasons: list[str] = []
     height, height_ref, height_measure = _height(run, ref)
@@ -126,6 +127,7 @@ def score(run_path, reference_path=None, time_days: float | None = None,
     if ref.has("zeta") and not run.has("zeta"):
         notes.append("reference has zeta, run has none: vorticity not scored")
     per_time = _norms_per_time(run, ref, pairs, height, height_ref, with_zeta)
+    _uncertainty(per_time, ref, remapped, notes)
     headline = per_time[-1]
 
     result: dict = {
@@ -143,6 +145,7 @@ def score(run_path, reference_path=None, time_days: float | None = None,
         value = headline[key]
         if value is not None and not math.isfinite(value):
             reasons.append(f"{key} is {value} at day {headline['time_days']:g}")
+    result.update({k: v for k, v in headline.items() if k.startswith(UNCERTAINTY_PREFIXES)})
     _conservation(run, result, reasons, notes)
     result.update(_cost(run))
     stab = stability.assess(run, ref)
@@ -172,27 +175,44 @@ def _scored_indices(run: fields.FieldFile, time_days: float | None) -> list[int]
 
 def _comparable_reference(run: fields.FieldFile, reference_path, reference_dir,
                           run_indices: list[int]):
-    """(run, reference, notes): the reference (given, else found for the run's
-    case, variant and days) of the same case and variant, the run on its grid
-    (remapped when it is on another regular grid), both with h, u and v."""
+    """(run, reference, notes, remapped): the reference (given, else found for
+    the run's case, variant and days) of the same case and variant, the run on
+    its grid (remapped when it is on another regular grid), both with h, u
+    and v."""
     if reference_path is None:
         reference_path = reference.find(run.attrs, reference_dir,
                                         run_days=[float(run.days[i]) for i in run_indices],
                                         exclude=run.path)
     ref = fields.read(reference_path)
     notes = same_case(run, ref)
+    remapped = False
     if not fields.on_same_grid(run, ref):
         if run.lat.size * run.lon.size > 0 and ref.grid.startswith("regular"):
             notes.append(f"run on the {run.grid} grid remapped to the reference's "
                          f"{ref.grid} grid (first-order conservative, exact cell "
                          f"overlaps: validate/files/remap.py)")
             run = fields.remapped(run, ref)
+            remapped = True
         else:
             fields.same_grid(run, ref)
     for f in (run, ref):
         for name in ("h", "u", "v"):
             f.require(name)
-    return run, ref, notes
+    return run, ref, notes, remapped
+
+
+def _uncertainty(per_time: list[dict], ref: fields.FieldFile, remapped: bool, notes: list[str]) -> None:
+    """Each row's reference and interpolation errors (uncertainty.py)."""
+    interpolation = uncertainty.unknown_interpolation() if remapped else uncertainty.exact_interpolation()
+    if remapped:
+        notes.append("the remap's own interpolation error is not measured: no verdict of reference accuracy")
+    said = set()
+    for row in per_time:
+        errors, note = uncertainty.reference_errors(ref, row["time_days"])
+        uncertainty.add(row, errors, interpolation)
+        if note and note not in said:
+            notes.append(note)
+            said.add(note)
 
 
 def _time_pairs(run: fields.FieldFile, ref: fields.FieldFile,
