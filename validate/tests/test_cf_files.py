@@ -29,10 +29,15 @@ SPECTRAL = ROOT / "build" / "reference" / "spectral" / "sphsw-spectral"
 EPOCH = np.datetime64("2000-01-01T00:00:00", "ns")
 
 
+# Another model's files kept as test data, unchanged as that model wrote
+# them (tests/spectral/stswm/README.md): not sphsw's, so not of its contract.
+FOREIGN = ("tests/spectral/stswm/",)
+
+
 def committed_nc_files() -> list[Path]:
     out = subprocess.run(["git", "-C", str(ROOT), "ls-files", "*.nc"], capture_output=True,
                          text=True, check=True).stdout.split()
-    return [ROOT / p for p in out]
+    return [ROOT / p for p in out if not p.startswith(FOREIGN)]
 
 
 @pytest.fixture(scope="module")
