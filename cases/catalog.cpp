@@ -108,6 +108,35 @@ std::string catalog_directory() {
 #endif
 }
 
+namespace {
+
+// A [spectral] table (the case's) or a variant's `spectral = {...}`: the
+// dissipation and its coefficient, and the default time scheme.
+CatalogSpectral spectral_settings(const toml::table& sp, const std::string& where, const std::string& path,
+                                  const CatalogSpectral& base = {}) {
+  CatalogSpectral s = base;
+  s.supported = true;
+  if (sp["dissipation"]) {
+    s.dissipation = sp["dissipation"].value_or(std::string("none"));
+    s.coefficient = 0;
+  }
+  if (s.dissipation == "diffusion") {
+    if (sp["coefficient"] || base.dissipation != "diffusion")
+      s.coefficient = number(sp["coefficient"], where + ".coefficient", path);
+    if (!(s.coefficient > 0)) fail(path, where + ".coefficient must be positive");
+  } else if (s.dissipation != "none" && s.dissipation != "stswm-hyperdiffusion") {
+    fail(path, where + ".dissipation must be none, stswm-hyperdiffusion or diffusion, got '" + s.dissipation + "'");
+  }
+  if (sp["scheme"]) {
+    s.scheme = sp["scheme"].value_or(std::string());
+    if (s.scheme != "si-leapfrog" && s.scheme != "rk4")
+      fail(path, where + ".scheme must be si-leapfrog or rk4, got '" + s.scheme + "'");
+  }
+  return s;
+}
+
+} // namespace
+
 CatalogEntry load_catalog_file(const std::string& path) {
   toml::table t;
   try {
@@ -181,6 +210,16 @@ CatalogEntry load_catalog_file(const std::string& path) {
     }
   }
 
+  if (const auto* sat = t["saturates"].as_table()) {
+    for (const auto& [k, v] : *sat) {
+      const std::string method(k.str());
+      if (method != "sph" && method != "spectral") fail(path, "[saturates] keys are sph and spectral, got '" + method + "'");
+      const auto why = v.value<std::string>();
+      if (!why || why->empty()) fail(path, "[saturates] " + method + " must say why, as text");
+      c.saturates[method] = *why;
+    }
+  }
+
   if (const auto* so = t["solver"].as_table())
     for (const auto& [k, v] : *so) {
       const std::string key(k.str());
@@ -190,15 +229,7 @@ CatalogEntry load_catalog_file(const std::string& path) {
     }
 
   if (const auto* sp = t["spectral"].as_table()) {
-    c.spectral.supported = true;
-    c.spectral.dissipation = (*sp)["dissipation"].value_or(std::string("none"));
-    if (c.spectral.dissipation == "diffusion") {
-      c.spectral.coefficient = number((*sp)["coefficient"], "spectral.coefficient", path);
-      if (!(c.spectral.coefficient > 0)) fail(path, "spectral.coefficient must be positive");
-    } else if (c.spectral.dissipation != "none" && c.spectral.dissipation != "stswm-hyperdiffusion") {
-      fail(path, "spectral.dissipation must be none, stswm-hyperdiffusion or diffusion, got '" +
-                     c.spectral.dissipation + "'");
-    }
+    c.spectral = spectral_settings(*sp, "spectral", path);
     if (!c.terms.momentum) fail(path, "[spectral]: the spectral model solves the full equations, not advection only");
     if (c.terms.forcing) fail(path, "[spectral]: the spectral model has no source terms (forcing = true)");
   }
@@ -236,6 +267,12 @@ CatalogEntry load_catalog_file(const std::string& path) {
                                            : c.output_days;
       v.reference = (*vt)["reference"] ? reference_kind((*vt)["reference"].value_or(std::string()), path)
                                        : c.reference;
+      if ((*vt)["spectral"]) {
+        const auto* vs = (*vt)["spectral"].as_table();
+        if (!vs) fail(path, "variant '" + v.name + "': spectral must be a table, e.g. spectral = { dissipation = \"none\" }");
+        if (!c.spectral.supported) fail(path, "variant '" + v.name + "' sets spectral settings, but the case has no [spectral]");
+        v.spectral = spectral_settings(*vs, "variant '" + v.name + "' spectral", path, c.spectral);
+      }
       c.variants.push_back(std::move(v));
     }
   }

@@ -44,6 +44,19 @@ struct CaseOptions {
 enum class ReferenceKind { analytic, spectral, unavailable };
 std::string reference_kind_name(ReferenceKind k);
 
+// The spectral transform model's settings for a case ([spectral]): a case
+// with the table is one the model runs (sphsw-spectral, and the campaigns'
+// second method); 'dissipation' is its default dissipation.
+struct CatalogSpectral {
+  bool supported = false;
+  std::string dissipation = "none";  // none | stswm-hyperdiffusion | diffusion
+  double coefficient = 0;            // diffusion: nu [m^2/s]
+  // The default time scheme: si-leapfrog (STSWM's) or rk4 (Lawson RK4,
+  // whose time error stays below the truncation error of the campaigns'
+  // ladders; docs/measurements/spectral_verification.md).
+  std::string scheme = "si-leapfrog";
+};
+
 struct CatalogVariant {
   std::string name;            // "alpha=pi/2", "perturbed", "default"
   CaseOptions options;         // what make_case gets for this variant
@@ -54,6 +67,11 @@ struct CatalogVariant {
   // (`parameters = { u0 = ... }` in its [[variants]] entry); a variant with
   // any is selected by name only (its options hold the name).
   std::map<std::string, double> parameters;
+  // The spectral model's dissipation for this variant where it differs from
+  // the case's [spectral] (`spectral = { dissipation = "none" }` in its
+  // entry: GAL's unperturbed jet is judged against the inviscid steady
+  // state, its perturbed one against a reference with del^2 diffusion).
+  std::optional<CatalogSpectral> spectral;
   // Whether the case's [thresholds] judge this variant (`judged = false` in
   // its entry: GAL's perturbed jet, whose limits are not the balance test's).
   // A key of the variant, not of [thresholds], so that older solvers, which
@@ -76,14 +94,6 @@ struct CatalogThresholds {
   std::string expected_failure;          // non-empty: a known failure, and why
 };
 
-// The spectral transform model's settings for a case ([spectral]): a case
-// with the table is one the model runs (sphsw-spectral, and the campaigns'
-// second method); 'dissipation' is its default dissipation.
-struct CatalogSpectral {
-  bool supported = false;
-  std::string dissipation = "none";  // none | stswm-hyperdiffusion | diffusion
-  double coefficient = 0;            // diffusion: nu [m^2/s]
-};
 
 // A value of a [solver] setting: a number, or a name (e.g. a kernel).
 using SettingValue = std::variant<double, std::string>;
@@ -107,6 +117,10 @@ struct CatalogEntry {
   // the solver applies them (solver/run/run_settings.hpp).
   std::map<std::string, SettingValue> solver_options;
   CatalogSpectral spectral;
+  // Methods ("sph", "spectral") whose resolution ladder of this case is
+  // expected not to converge against its reference ([saturates]), and why:
+  // the campaign then reports "saturates" instead of failing it.
+  std::map<std::string, std::string> saturates;
 
   bool available() const { return reference != ReferenceKind::unavailable; }
   // The variant a case made with these (resolved) options is, if any.

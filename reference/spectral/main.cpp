@@ -36,7 +36,7 @@ struct RunOptions {
   bool perturbed = false;
   bool no_dissipation = false;
   double asselin = 0.0, williams_alpha = 1.0;
-  std::string scheme = "si-leapfrog";
+  std::string scheme; // empty: the catalog's [spectral] scheme (si-leapfrog unless it says rk4)
   int threads = 1;
   bool quiet = false;
 };
@@ -110,7 +110,8 @@ int run(const RunOptions& o, int argc, char** argv) {
   else config.dissipation = default_dissipation(*c, o.truncation);
   if (config.dissipation.coefficient < 0) throw std::invalid_argument("dissipation coefficient must be >= 0");
   config.filter = {o.asselin, o.williams_alpha};
-  config.scheme = o.scheme == "rk4" ? TimeScheme::lawson_rk4 : TimeScheme::semi_implicit_leapfrog;
+  const std::string scheme = o.scheme.empty() ? catalog_spectral(*c).scheme : o.scheme;
+  config.scheme = scheme == "rk4" ? TimeScheme::lawson_rk4 : TimeScheme::semi_implicit_leapfrog;
   if (config.scheme == TimeScheme::lawson_rk4 && o.asselin > 0)
     throw std::invalid_argument("--asselin applies to the leapfrog scheme only");
 
@@ -133,7 +134,7 @@ int run(const RunOptions& o, int argc, char** argv) {
   Invariants last = start;
   if (!o.quiet)
     std::fprintf(stderr, "%s T%d grid %zux%zu %s dt %g s, %s %g\n", c->label().c_str(), o.truncation,
-                 model.grid().nlon, model.grid().nrings(), o.scheme.c_str(), dt, config.dissipation.operator_name().c_str(),
+                 model.grid().nlon, model.grid().nrings(), scheme.c_str(), dt, config.dissipation.operator_name().c_str(),
                  config.dissipation.coefficient);
   // A progress line as each tenth of the run is reached (the model steps
   // are the same however advance_to is split), so that a run outside a
@@ -240,7 +241,7 @@ int main(int argc, char** argv) {
   r->add_option("--hyperdiffusion", o.hyperdiffusion, "del^4 coefficient K4 [m^4/s]");
   r->add_option("--diffusion", o.diffusion, "del^2 coefficient nu [m^2/s]");
   r->add_flag("--no-dissipation", o.no_dissipation, "no dissipation at all");
-  r->add_option("--scheme", o.scheme, "time scheme: si-leapfrog (as STSWM) or rk4 (Lawson RK4, fourth order)")
+  r->add_option("--scheme", o.scheme, "time scheme: si-leapfrog (as STSWM) or rk4 (Lawson RK4, fourth order); default: the catalog's [spectral] scheme")
       ->check(CLI::IsMember({"si-leapfrog", "rk4"}));
   r->add_option("--asselin", o.asselin, "time filter strength nu, in [0, 1] (0: off)");
   r->add_option("--filter-alpha", o.williams_alpha, "RAW filter alpha, in [0, 1] (1 Robert-Asselin, 0.53 Williams)");

@@ -11,11 +11,16 @@
 namespace sphsw::spectral {
 
 Dissipation default_dissipation(const Case& c, int truncation) {
-  const CatalogSpectral& s = c.catalog().spectral;
+  const CatalogSpectral& s = catalog_spectral(c);
   if (s.dissipation == "stswm-hyperdiffusion")
     return Dissipation::hyperdiffusion(Dissipation::stswm_hyperdiffusion(truncation));
   if (s.dissipation == "diffusion") return Dissipation::laplacian(s.coefficient);
   return Dissipation::none();
+}
+
+const CatalogSpectral& catalog_spectral(const Case& c) {
+  const CatalogVariant* v = c.catalog().variant_of(c.options());
+  return v && v->spectral ? *v->spectral : c.catalog().spectral;
 }
 
 std::string scheme_name(TimeScheme s) {

@@ -37,6 +37,9 @@ std::string scheme_name(TimeScheme s);
 // nu = 1e5 m^2/s Laplacian for GAL, none for the cases with an exact
 // solution, W2 and LSB, where any would be an error).
 Dissipation default_dissipation(const Case& c, int truncation);
+// The catalog's spectral settings of the case's variant: the variant's own
+// (its `spectral = {...}`) where it has them, else the case's [spectral].
+const CatalogSpectral& catalog_spectral(const Case& c);
 
 // A time step rounded down to a divisor of one day, so that every
 // whole-day output time is a step. Semi-implicit leapfrog: the explicit

@@ -54,6 +54,11 @@ std::string json_array(const std::vector<T>& items, F&& each) {
   return out + "]";
 }
 
+std::string spectral_json(const CatalogSpectral& s) {
+  return "{\"dissipation\": " + json_string(s.dissipation) + ", \"coefficient\": " + json_number(s.coefficient) +
+         ", \"scheme\": " + json_string(s.scheme) + "}";
+}
+
 std::string to_json(const std::vector<CatalogEntry>& catalog) {
   std::ostringstream o;
   o << "[\n";
@@ -92,6 +97,7 @@ std::string to_json(const std::vector<CatalogEntry>& catalog) {
         s += "}";
       }
       if (!v.judged) s += ", \"judged\": false";
+      if (v.spectral) s += ", \"spectral\": " + spectral_json(*v.spectral);
       s += ", \"days\": " + json_number(v.days) + ", \"output_days\": " + json_array(v.output_days, json_number);
       return s + ", \"reference\": " + json_string(reference_kind_name(v.reference)) + "}";
     });
@@ -114,12 +120,14 @@ std::string to_json(const std::vector<CatalogEntry>& catalog) {
         << (std::holds_alternative<double>(v) ? json_number(std::get<double>(v)) : json_string(std::get<std::string>(v)));
       first = false;
     }
-    o << "},\n   \"spectral\": ";
-    if (c.spectral.supported)
-      o << "{\"dissipation\": " << json_string(c.spectral.dissipation)
-        << ", \"coefficient\": " << json_number(c.spectral.coefficient) << "}";
-    else
-      o << "null";
+    o << "},\n   \"spectral\": " << (c.spectral.supported ? spectral_json(c.spectral) : "null");
+    o << ",\n   \"saturates\": {";
+    first = true;
+    for (const auto& [method, why] : c.saturates) {
+      o << (first ? "" : ", ") << json_string(method) << ": " << json_string(why);
+      first = false;
+    }
+    o << "}";
     o << "}" << (i + 1 < catalog.size() ? "," : "") << "\n";
   }
   o << "]\n";

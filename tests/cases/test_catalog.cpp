@@ -169,7 +169,32 @@ TEST(Catalog, BadFilesFailWithTheFileAndTheKey) {
   expect_failure("[reference]\nkind = \"analytic\"\n[resolution]\nladder = [642]\n[[variants]]\nname = \"a\"\n"
                  "judged = 1\n",
                  "judged must be true or false");
+  expect_failure("[reference]\nkind = \"analytic\"\n[resolution]\nladder = [642]\n[saturates]\ngrid = \"why\"\n",
+                 "[saturates] keys are sph and spectral");
+  expect_failure("[reference]\nkind = \"analytic\"\n[resolution]\nladder = [642]\n[saturates]\nsph = 1\n",
+                 "must say why");
+  expect_failure("[reference]\nkind = \"analytic\"\n[resolution]\nladder = [642]\n[[variants]]\nname = \"a\"\n"
+                 "spectral = { dissipation = \"none\" }\n",
+                 "the case has no [spectral]");
   std::filesystem::remove_all(dir);
+}
+
+// The spectral model's settings per case and variant (issue 32): W5 and W6
+// run the Lawson RK4 (the leapfrog's time error made their ladders flat),
+// GAL's unperturbed jet runs inviscid (its reference is the inviscid steady
+// state), its perturbed jet with Galewsky's del^2 diffusion.
+TEST(Catalog, SpectralSettingsFollowTheProblemEachVariantIsJudgedBy) {
+  const auto w5 = catalog_entry("W5", catalog_directory());
+  EXPECT_EQ(w5.spectral.scheme, "rk4");
+  EXPECT_EQ(catalog_entry("W2", catalog_directory()).spectral.scheme, "si-leapfrog");
+  const auto gal = catalog_entry("GAL", catalog_directory());
+  ASSERT_EQ(gal.variants.size(), 2u);
+  ASSERT_TRUE(gal.variants[0].spectral.has_value());
+  EXPECT_EQ(gal.variants[0].name, "unperturbed");
+  EXPECT_EQ(gal.variants[0].spectral->dissipation, "none");
+  EXPECT_FALSE(gal.variants[1].spectral.has_value());
+  EXPECT_EQ(gal.spectral.dissipation, "diffusion");
+  EXPECT_EQ(gal.spectral.coefficient, 1.0e5);
 }
 
 // [physics] forcing: optional (false unless given), a boolean, only with the

@@ -62,6 +62,9 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
     row["run_log"] = str(r.folder / "run.log")
     order = r.catalog.get("thresholds", {}).get("order")
     row["expected_order"] = float(order) if order is not None and r.method == "sph" else None
+    # The catalog's [saturates] table: this method's ladder is expected not to
+    # converge, and why (metrics/convergence.py).
+    row["saturates"] = (r.catalog.get("saturates") or {}).get(r.method)
     if rec.get("exit_status") == EXIT_UNSTABLE and r.method == "sph":
         row.update(status="FAIL", verdict="FAIL")
         row["reasons"].append(f"unstable: {rec.get('error', 'exit status 3')}")

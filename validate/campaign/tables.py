@@ -9,7 +9,7 @@ import math
 import os
 from pathlib import Path
 
-from ..metrics import convergence, score
+from ..metrics import convergence, score, uncertainty
 from ..metrics.verdict import DRIFTS, NORMS
 
 
@@ -34,15 +34,16 @@ def convergence_tables(rows: list[dict]) -> list[dict]:
             continue
         day = max(common)
         expected = rs[0].get("expected_order")
+        saturates = rs[0].get("saturates")
         t = {"case": case, "variant": variant, "method": method, "group": group, "time_days": day,
              "expected_order": expected, "tables": {}, "pass": True, "reasons": []}
         for m in ("l1_h", "l2_h", "linf_h", "l2_wind"):
             entries = []
             for r in rs:
                 p = next(p for p in r["per_time"] if round(p["time_days"], 6) == day)
-                entries.append((r["resolution"], math.nan if p[m] is None else p[m]))
+                entries.append((r["resolution"], math.nan if p[m] is None else p[m], _floor(p, m)))
             # the verdict is on l2(h); the other norms are shown against the same order
-            tab = score.jsonable(convergence.table(entries, m, expected))
+            tab = score.jsonable(convergence.table(entries, m, expected, saturates))
             t["tables"][m] = tab
             if m == "l2_h":
                 t["verdict"] = tab["verdict"]
@@ -52,6 +53,13 @@ def convergence_tables(rows: list[dict]) -> list[dict]:
         t["core_seconds"] = [r.get("core_seconds") for r in sorted(rs, key=lambda r: r["n"])]
         out.append(t)
     return out
+
+
+def _floor(per_time_row: dict, measure: str) -> float | None:
+    """The error at or below which a rung is at reference accuracy: twice the
+    combined uncertainty of the norm at that day (None: unknown)."""
+    u = per_time_row.get(f"uncertainty_{measure}")
+    return None if u is None else uncertainty.AT_REFERENCE_FACTOR * u
 
 
 CSV_COLUMNS = (["case", "variant", "alpha", "perturbed", "method", "resolution", "n", "ranks",

@@ -16,12 +16,27 @@ and the least-squares order is the slope of log e against log dx over the
 whole ladder. A NaN order (a NaN, zero or negative error) or an
 implausible one (outside [ORDER_MIN, ORDER_MAX]) fails the table.
 
+A rung may carry the floor of its instruments (validate/metrics/
+uncertainty.py: AT_REFERENCE_FACTOR times the combined uncertainty of its
+l2 norm, the reference's own error plus the scoring's): an error at or
+below it is "at reference accuracy", a figure the instruments cannot tell
+from zero, and like round-off it enters no order. Orders are computed over
+the rungs above both.
+
 The verdict of a table (`verdict`):
   - "round-off": fewer than two rungs have an error above ROUNDOFF, i.e. the
     method is exact here to rounding (e.g. the spectral model on W2, 7e-15):
     no order is computed from rounding noise, and the table passes;
+  - "at reference accuracy": fewer than two rungs above the floor (and
+    round-off): no order can be measured against this reference; passes;
+  - "not converging": the least-squares order over the rungs above the
+    floor is below NOT_CONVERGING_FRACTION of the expected order, or below
+    NOT_CONVERGING_ORDER where none is expected: the error does not fall.
+    FAIL, unless the catalog marks the method's ladder of the case as
+    expected to saturate ([saturates] table, with the reason): then
+    "saturates" and the reason, a pass;
   - with the case's expected order (catalog [thresholds] `order`), "pass"
-    when the least-squares order over the rungs above round-off is at least
+    when the least-squares order over the rungs above the floor is at least
     expected - ORDER_SLACK, else "FAIL";
   - without one, "measured" (the order is shown, not judged), still failing
     on a NaN or implausible order.
@@ -54,6 +69,16 @@ ROUNDOFF = 1e-12
 # below the expected order still passes that scatter and fails a scheme that
 # has dropped to first order.
 ORDER_SLACK = 0.5
+
+# A ladder "does not converge" when its order is below half the expected
+# one (a scheme of order 2 measured below 1 has lost its order, not
+# scattered), or below 0.3 with none expected: over the 4x steps in N of
+# the campaigns' ladders (dx halved) that is an error falling by less than
+# 19 % per rung, which no convergent discretisation shows above its floor
+# (the flat ladders of issue 32: 1.320e-3 three times, order 0.0; W5's
+# spectral 1.11e-3, 1.07e-3, 0.99e-3 over T42-T85, order 0.16).
+NOT_CONVERGING_FRACTION = 0.5
+NOT_CONVERGING_ORDER = 0.3
 
 _RESOLUTION = re.compile(r"^\s*([NT])(\d+)\s*$", re.IGNORECASE)
 
@@ -98,22 +123,30 @@ def plausible(p: float) -> bool:
     return math.isfinite(p) and ORDER_MIN <= p <= ORDER_MAX
 
 
-def table(entries, measure: str = "error", expected_order: float | None = None) -> dict:
-    """Convergence table from (resolution, error) pairs, any order.
+def table(entries, measure: str = "error", expected_order: float | None = None,
+          saturates: str | None = None) -> dict:
+    """Convergence table from (resolution, error) or (resolution, error,
+    floor) entries, any order; floor: the error at or below which the rung
+    is at reference accuracy (None: unknown).
 
     Returns {"measure", "kind", "rows": [{"resolution", "n", "spacing",
-    "error", "order", "roundoff"}...] coarse to fine (order vs the previous
-    row, None on the first and between rungs at round-off),
-    "least_squares_order" (over the rungs above round-off), "expected_order",
-    "verdict", "pass", "reasons"}.
+    "error", "floor", "order", "roundoff", "at_reference_accuracy"}...]
+    coarse to fine (order vs the previous row, None on the first and where
+    either rung is at round-off or at reference accuracy),
+    "least_squares_order" (over the rungs above both), "expected_order",
+    "converging_below" (the order below which the ladder does not converge),
+    "saturates", "verdict", "pass", "reasons"}.
     """
     entries = list(entries)
     if len(entries) < 2:
         raise ValidationError(f"a convergence table needs at least 2 resolutions, got {len(entries)}")
     parsed = []
-    for resolution, error in entries:
+    for entry in entries:
+        resolution, error = entry[0], entry[1]
+        floor = entry[2] if len(entry) > 2 else None
         kind, n = parse_resolution(resolution)
-        parsed.append((kind, n, str(resolution).strip(), float(error)))
+        parsed.append((kind, n, str(resolution).strip(), float(error),
+                       None if floor is None or not math.isfinite(float(floor)) else float(floor)))
     kinds = {p[0] for p in parsed}
     if len(kinds) != 1:
         raise ValidationError(f"a ladder mixes particle and spectral resolutions: "
@@ -125,13 +158,14 @@ def table(entries, measure: str = "error", expected_order: float | None = None) 
     parsed.sort(key=lambda p: p[1])  # coarse to fine
 
     rows, reasons = [], []
-    for i, (_, n, res, err) in enumerate(parsed):
+    for i, (_, n, res, err, floor) in enumerate(parsed):
         dx = spacing(kind, n)
         at_roundoff = math.isfinite(err) and 0 <= err <= ROUNDOFF
-        row = {"resolution": res, "n": n, "spacing": dx, "error": err, "order": None,
-               "roundoff": at_roundoff}
-        if i and not at_roundoff and not rows[-1]["roundoff"]:
-            prev = rows[-1]
+        at_floor = floor is not None and math.isfinite(err) and err <= floor and not at_roundoff
+        row = {"resolution": res, "n": n, "spacing": dx, "error": err, "floor": floor, "order": None,
+               "roundoff": at_roundoff, "at_reference_accuracy": at_floor}
+        prev = rows[-1] if i else None
+        if prev and not (at_roundoff or at_floor or prev["roundoff"] or prev["at_reference_accuracy"]):
             p = order(prev["error"], err, prev["spacing"], dx)
             row["order"] = p
             if not plausible(p):
@@ -144,16 +178,33 @@ def table(entries, measure: str = "error", expected_order: float | None = None) 
         if a["roundoff"] and not b["roundoff"]:
             reasons.append(f"{measure}: error at {a['resolution']} is at round-off "
                            f"({a['error']:.3g}) but at the finer {b['resolution']} it is not")
-    above = [r for r in rows if not r["roundoff"]]
+    base = {"measure": measure, "kind": kind, "rows": rows, "expected_order": expected_order,
+            "converging_below": _converging_below(expected_order), "saturates": saturates}
+    above = [r for r in rows if not r["roundoff"] and not r["at_reference_accuracy"]]
+    floored = [r["resolution"] for r in rows if r["at_reference_accuracy"]]
     if len(above) < 2 and not reasons:
-        return {"measure": measure, "kind": kind, "rows": rows, "least_squares_order": None,
-                "expected_order": expected_order, "verdict": "round-off", "pass": True,
+        if floored:
+            return {**base, "least_squares_order": None, "verdict": "at reference accuracy", "pass": True,
+                    "reasons": [f"{measure}: {', '.join(floored)} within {_floor_words()}: "
+                                f"{len(above)} rung(s) above it, no order"]}
+        return {**base, "least_squares_order": None, "verdict": "round-off", "pass": True,
                 "reasons": [f"{measure}: errors at round-off (<= {ROUNDOFF:g}) at "
                             f"{len(rows) - len(above)} of {len(rows)} rungs: no order"]}
     ls = least_squares_order([r["error"] for r in above], [r["spacing"] for r in above])
+    notes = [f"{measure}: order over the rungs above the floor only ({', '.join(floored)} within "
+             f"{_floor_words()})"] if floored else []
     if not plausible(ls):
         reasons.append(f"{measure}: least-squares order {ls:.3g} is NaN or outside "
                        f"[{ORDER_MIN}, {ORDER_MAX}]")
+    elif ls < base["converging_below"]:
+        why = (f"below {NOT_CONVERGING_FRACTION:g} x the expected {expected_order:g}"
+               if expected_order is not None else f"below {NOT_CONVERGING_ORDER:g} (no order expected)")
+        words = f"{measure}: not converging: least-squares order {ls:.2f} {why}"
+        if saturates:
+            return {**base, "least_squares_order": ls, "verdict": "saturates", "pass": True,
+                    "reasons": notes + [f"{words}; the catalog expects it to saturate: {saturates}"]}
+        return {**base, "least_squares_order": ls, "verdict": "not converging", "pass": False,
+                "reasons": [words] + notes}
     if expected_order is not None and not reasons and ls < expected_order - ORDER_SLACK:
         reasons.append(f"{measure}: least-squares order {ls:.2f} is below the expected "
                        f"{expected_order:g} - {ORDER_SLACK:g}")
@@ -161,6 +212,14 @@ def table(entries, measure: str = "error", expected_order: float | None = None) 
         verdict = "FAIL"
     else:
         verdict = "pass" if expected_order is not None else "measured"
-    return {"measure": measure, "kind": kind, "rows": rows,
-            "least_squares_order": ls, "expected_order": expected_order, "verdict": verdict,
-            "pass": not reasons, "reasons": reasons}
+    return {**base, "least_squares_order": ls, "verdict": verdict, "pass": not reasons,
+            "reasons": reasons + notes}
+
+
+def _converging_below(expected_order: float | None) -> float:
+    return (NOT_CONVERGING_FRACTION * expected_order if expected_order is not None
+            else NOT_CONVERGING_ORDER)
+
+
+def _floor_words() -> str:
+    return "the floor of the instruments (twice the reference's and the scoring's error)"

@@ -28,7 +28,10 @@ DRIFTS = tuple(f"{p}{n}_drift" for n in score.DRIFT_NAMES for p in ("", "max_abs
 FAILING = ("FAIL", "ERROR")
 # Every row has these keys, None until scored, so that a row of a run that
 # failed to run reads like any other (the report, the CSV).
-SCORED_KEYS = ("reference", "time_days", "height_measure", *NORMS, *DRIFTS, "wall_seconds",
+# The instruments' error beside the l2 norms (metrics/uncertainty.py).
+UNCERTAINTY = tuple(f"{k}_{q}" for q in ("h", "wind", "zeta")
+                    for k in ("reference_error_l2", "uncertainty_l2", "at_reference_accuracy"))
+SCORED_KEYS = ("reference", "time_days", "height_measure", *NORMS, *UNCERTAINTY, *DRIFTS, "wall_seconds",
                "core_seconds", "steps", "verdict", "stability", "per_time", "drift_series",
                "provenance")
 

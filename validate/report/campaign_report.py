@@ -122,6 +122,13 @@ def convergence_text(t: dict) -> str:
     ls = t["tables"]["l2_h"]["least_squares_order"]
     if v == "round-off":
         return "round-off: the errors are at machine precision, no order is computed"
+    if v == "at reference accuracy":
+        return ("at reference accuracy: fewer than two rungs lie above the instruments' floor, "
+                "no order is computed")
+    if v == "not converging":
+        return "NOT CONVERGING (FAIL): " + "; ".join(t["reasons"])
+    if v == "saturates":
+        return "saturates, as the catalog expects: " + "; ".join(t["reasons"])
     if v == "FAIL":
         return "FAIL: " + "; ".join(t["reasons"])
     if v == "pass":

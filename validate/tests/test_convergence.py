@@ -88,13 +88,43 @@ def test_roundoff_is_said_not_turned_into_an_order():
 
 @pytest.mark.parametrize("errors, expected, verdict", [
     ((1.61e-3, 3.87e-4, 9.65e-5), 2.0, "pass"),      # W2, docs/measurements/accuracy.md: order 2.03
-    ((1.00e-2, 6.56e-3, 5.90e-3), 2.0, "FAIL"),      # W3 pi/3 saturating: order 0.38
-    ((1.0e-2, 1.0e-2 * 0.5, 1.0e-2 * 0.25), 2.0, "FAIL"),   # first order
-    ((1.00e-2, 6.56e-3, 5.90e-3), None, "measured"),
-    ((6.0e-3, 6.2e-3, 6.3e-3), None, "measured"),     # -0.06: shown, not called a pass
+    # W3 pi/3 saturating, order 0.38: below half the expected 2 (issue 32: "not converging")
+    ((1.00e-2, 6.56e-3, 5.90e-3), 2.0, "not converging"),
+    ((1.0e-2, 1.0e-2 * 0.5, 1.0e-2 * 0.25), 2.0, "FAIL"),   # first order: converging, below 2 - 0.5
+    ((1.00e-2, 6.56e-3, 5.90e-3), None, "measured"),  # 0.38 >= 0.3: shown, not judged
+    ((6.0e-3, 6.2e-3, 6.3e-3), None, "not converging"),     # -0.06: the error does not fall
+    ((1.11e-3, 1.07e-3, 0.99e-3), None, "not converging"),  # issue 32: W5 spectral T42-T85, 0.16
 ])
 def test_expected_order_from_the_catalog(errors, expected, verdict):
     t = convergence.table(zip(("N2562", "N10242", "N40962"), errors), "l2_h", expected)
     assert t["verdict"] == verdict, t
-    assert t["pass"] == (verdict != "FAIL")
+    assert t["pass"] == (verdict not in ("FAIL", "not converging"))
     assert t["expected_order"] == expected
+
+
+def test_a_ladder_the_catalog_expects_to_saturate_passes_and_says_why():
+    t = convergence.table(zip(("N2562", "N10242", "N40962"), (6.0e-3, 6.2e-3, 6.3e-3)), "l2_h", None,
+                          saturates="the reference's dissipation differs")
+    assert t["verdict"] == "saturates" and t["pass"]
+    assert "the reference's dissipation differs" in t["reasons"][-1]
+
+
+def test_rungs_at_reference_accuracy_enter_no_order():
+    # Second order down to N10242; N40962's 6e-5 is within the floor 7e-5
+    # (twice the reference's error): the order is the coarse pair's, 2.0
+    # (to 1e-3: the icosahedral counts are not exactly 4x apart).
+    entries = [("N2562", 4e-4, 7e-5), ("N10242", 1e-4, 7e-5), ("N40962", 6e-5, 7e-5)]
+    t = convergence.table(entries, "l2_h", 2.0)
+    assert [r["at_reference_accuracy"] for r in t["rows"]] == [False, False, True]
+    assert t["rows"][2]["order"] is None
+    assert abs(t["least_squares_order"] - 2.0) < 1e-3
+    assert t["verdict"] == "pass" and any("above the floor only (N40962" in r for r in t["reasons"])
+    # Without the floor the saturating rung drags the order down to 1.37.
+    t = convergence.table([e[:2] for e in entries], "l2_h", 2.0)
+    assert t["least_squares_order"] < 1.4 and t["verdict"] == "FAIL"
+
+
+def test_a_ladder_all_at_reference_accuracy_has_no_order():
+    entries = [("T42", 2e-5, 3e-5), ("T63", 1.9e-5, 3e-5), ("T85", 1.8e-5, 3e-5)]
+    t = convergence.table(entries, "l2_h")
+    assert t["verdict"] == "at reference accuracy" and t["pass"] and t["least_squares_order"] is None
