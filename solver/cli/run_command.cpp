@@ -45,6 +45,15 @@ namespace {
 void check(ResolvedRun& run, const RunRequest& r, int rank) {
   const double days = run.days;
   check_number("days", run_ranges::days, days);
+  if (run.restart) {
+    // A restart never writes over the file it continues (it would replace
+    // the outputs so far with the new ones alone).
+    std::error_code e1, e2, e3;
+    const auto input = std::filesystem::weakly_canonical(r.restart, e1), out = std::filesystem::weakly_canonical(r.out, e2);
+    if ((!e1 && !e2 && input == out) || std::filesystem::equivalent(r.restart, r.out, e3))
+      throw std::invalid_argument("--out is the --restart file '" + r.restart +
+                                  "': a restart never overwrites its input; give another --out");
+  }
   if (run.restart && !(days > run.start_day))
     throw std::invalid_argument("--days (the day the run ends, counted from the case's start) must exceed the "
                                 "restart file's last day " + std::to_string(run.start_day));

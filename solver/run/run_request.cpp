@@ -123,7 +123,12 @@ std::string run_identity(const ResolvedRun& run, const RunRequest& r) {
   };
   std::string id = "case=" + run.test_case->id() + "\n";
   for (const auto& [k, v] : run.test_case->parameters()) id += k + "=" + number(v) + "\n";
-  for (const auto& o : setting_options()) id += o.name + "=" + o.text(run.settings) + "\n";
+  // Every option exactly (17 significant digits, not --help's %g): a
+  // checkpoint of --cfl 0.4 is no checkpoint of --cfl 0.4000001.
+  for (const auto& o : setting_options()) {
+    const SettingValue v = o.get(run.settings);
+    id += o.name + "=" + (o.is_name ? std::get<std::string>(v) : number(std::get<double>(v))) + "\n";
+  }
   id += "days=" + number(run.days) + "\noutput-days=";
   for (double d : run.output_days) id += number(d) + ",";
   id += "\nrestart=" + r.restart + "\ncheckpoint-every=" + number(run.checkpoint_every) + "\n";

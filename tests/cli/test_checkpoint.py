@@ -81,6 +81,11 @@ def test_resume_refuses_other_options(sphsw, good_run, tmp_path):
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "was made with other options (days=6 there, days=7 here)" in lines[0], p.stderr
     assert checkpoint.read_bytes() == before and not out.exists()
+    # Issue 37, defect 3: the identity held options to 6 digits, so a
+    # --cfl 0.4000001 run resumed a --cfl 0.4 checkpoint.
+    p = subprocess.run(cmd + ["--cfl", "0.4000001", "--resume"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and "(cfl=0.40000000000000002 there, cfl=0.40000010000000003 here)" in p.stderr, p.stderr
+    assert checkpoint.read_bytes() == before and not out.exists()
     bad = tmp_path / "not_a_checkpoint.nc"
     shutil.copy(good_run, bad)
     shutil.copy(good_run, out.with_name("plain.nc.checkpoint"))  # a run file, but no checkpoint's
@@ -97,3 +102,25 @@ def test_resume_without_a_checkpoint_starts_the_run(sphsw, uninterrupted, tmp_pa
     assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc"]
     status, text = bitwise(uninterrupted, out)
     assert status == 0, text
+
+
+def test_a_restart_never_overwrites_its_input(sphsw, tmp_path):
+    """Issue 37, defect 1: `--restart run.nc --out run.nc` replaced the file's
+    days with the new ones alone, exit 0. Refused, by name, by another spelling
+    of the path and through a link, the input unchanged."""
+    first = tmp_path / "run.nc"
+    subprocess.run([sphsw, "run", "--case", "W2", "--particles", "642", "--days", "0.5", "-q", "--out", str(first)],
+                   check=True, timeout=300)
+    before = first.read_bytes()
+    link = tmp_path / "link.nc"
+    link.symlink_to(first)
+    for out in (str(first), str(tmp_path / "." / "run.nc"), str(link)):
+        p = subprocess.run([sphsw, "run", "--restart", str(first), "--days", "1", "-q", "--out", out],
+                           capture_output=True, text=True, timeout=300)
+        assert p.returncode == 2, (out, p.stderr)
+        assert "a restart never overwrites its input" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+        assert first.read_bytes() == before
+    other = tmp_path / "continued.nc"
+    p = subprocess.run([sphsw, "run", "--restart", str(first), "--days", "1", "-q", "--out", str(other)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0 and other.exists(), p.stderr
