@@ -18,7 +18,8 @@ add_library(sphsw_spectral STATIC
   lawson_runge_kutta.cpp
   initial_state.cpp
   invariants.cpp
-  spectral_model.cpp)
+  spectral_model.cpp
+  coefficient_output.cpp)
 # The case catalog's headers only (included as "cases/..."): executables link
 # the sphsw_cases objects themselves so that every case's registrar is kept.
 target_include_directories(sphsw_spectral PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${SHARP_INCLUDE_DIR})

@@ -10,6 +10,7 @@
 #include "solver/file_contract/provenance.hpp"
 #include "solver/file_contract/run_attributes.hpp"
 #include "cases/registry.hpp"
+#include "reference/spectral/coefficient_output.hpp"
 #include "reference/spectral/spectral_model.hpp"
 
 #include <CLI/CLI.hpp>
@@ -39,6 +40,7 @@ struct RunOptions {
   std::string scheme; // empty: the catalog's [spectral] scheme (si-leapfrog unless it says rk4)
   int threads = 1;
   bool quiet = false;
+  bool coefficients = false; // also store the spectral coefficients (group coefficients)
 };
 
 std::string format_number(double x) {
@@ -158,8 +160,11 @@ int run(const RunOptions& o, int argc, char** argv) {
       }
     }
   };
+  std::unique_ptr<CoefficientRecorder> recorder;
+  if (o.coefficients) recorder = std::make_unique<CoefficientRecorder>(o.truncation, earth::radius, earth::gravity);
   for (double d : output_days) {
     advance(d * earth::day);
+    if (recorder) recorder->record(d * earth::day, model.state(), model.dynamics().surface_geopotential());
     const SynthesisedFields f = model.synthesise(grid);
     file.time_seconds.push_back(d * earth::day);
     append(h.values, f.depth);
@@ -214,6 +219,7 @@ int run(const RunOptions& o, int argc, char** argv) {
       (last.potential_enstrophy - start.potential_enstrophy) / start.potential_enstrophy;
   a.numbers["threads"] = o.threads;
   provenance.add_to(a);
+  if (recorder) file.add_groups = [&recorder](int ncid) { recorder->add_group(ncid); };
   format::write_field_file(o.out, file);
   if (!o.quiet) std::fprintf(stderr, "wrote %s (%.1f s)\n", o.out.c_str(), provenance.wall_seconds());
   return 0;
@@ -247,6 +253,9 @@ int main(int argc, char** argv) {
   r->add_option("--filter-alpha", o.williams_alpha, "RAW filter alpha, in [0, 1] (1 Robert-Asselin, 0.53 Williams)");
   r->add_option("--threads", o.threads, "OpenMP threads for the transforms")->check(CLI::Range(1, 256));
   r->add_flag("--quiet,-q", o.quiet, "no progress lines");
+  r->add_flag("--coefficients", o.coefficients,
+              "also store the spectral coefficients of each output state (group coefficients: free surface, "
+              "vorticity, Cartesian wind), so that validate synthesises the reference at any model's points");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -35,7 +35,9 @@ reference() {
   quarter=$(awk "BEGIN { print $dt / 4 }")
   common="$args --output-days $output_days --days $days"
   # shellcheck disable=SC2086
-  run $common --truncation "$T" --dt "$dt" --out "$out/$name.nc"
+  # The reference keeps its spectral coefficients (validate synthesises it
+  # at any model's points: docs/user/scoring.md); the ladder's rungs need not.
+  run $common --truncation "$T" --dt "$dt" --coefficients --out "$out/$name.nc"
   # shellcheck disable=SC2086
   ladder_run "${name}_T${T1}_dt${dt}.nc" $common --truncation "$T1" --dt "$dt"
   # shellcheck disable=SC2086
