@@ -12,8 +12,15 @@ zeta shaped (time, lat, lon), hs (lat, lon) (singleton levels dropped;
 other names through `names`, the --var option); cell_area, if present,
 equal to the exact areas recomputed from the edges. Any violation raises
 ValidationError with one line naming the file. `remapped` puts a file on
-another's grid (remap.py), so that another model's output is scored on the
-reference's 1-degree grid.
+another's grid (remap.py), the scorer's fallback when the reference cannot
+be evaluated at a model's own points.
+
+Besides lon-lat grids (a pole row included: half-cells at the poles), a
+cell list: lat(cell), lon(cell) over one dimension (CF auxiliary
+coordinates), weighted by its cell_measures areas or vertex bounds. Units
+are converted to the contract's (units.py), times decoded with their date
+and calendar from the case's start (times.py), and a height is a depth (h)
+or a free surface (surface) by --var or its CF standard name.
 
 Non-finite values are *not* an input error: they are recorded (in
 FieldFile.nonfinite, for every variable of the root group and of every
@@ -25,13 +32,14 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..constants import DAY, RADIUS
 from ..errors import ValidationError
-from . import grid, remap
+from . import grid, remap, times, units
 
 try:
     import netCDF4
@@ -81,6 +89,21 @@ class FieldFile:
     lon_edges: np.ndarray | None = None   # cell edges [deg], increasing, spanning 360
     grid: str = ""                    # "regular 180x360", "Gaussian 64x128", ...
     timeless: bool = False            # no time coordinate: one state at the given day
+    cells: bool = False               # a cell list: lat, lon, area (ncells,), fields (nt, ncells)
+    notes: list[str] = field(default_factory=list)   # what the reader did (units, areas, time)
+
+    @property
+    def points(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lat, lon) [deg] of every value, each of the shape of area."""
+        if self.cells:
+            return self.lat, self.lon
+        return np.broadcast_to(self.lat[:, None], self.area.shape), \
+            np.broadcast_to(self.lon[None, :], self.area.shape)
+
+    @property
+    def height_role(self) -> str | None:
+        """'surface' when the file gives the free surface, 'h' a depth, None neither."""
+        return "surface" if "surface" in self.fields else ("h" if "h" in self.fields else None)
 
     def has(self, name: str) -> bool:
         return name in self.fields
@@ -178,11 +201,31 @@ def _read_group(g, prefix: str, nonfinite: list[str]) -> dict[str, Group]:
 LAT_NAMES, LON_NAMES = ("lat", "latitude", "nav_lat", "y"), ("lon", "longitude", "nav_lon", "x")
 LAT_UNITS = {"degrees_north", "degree_north", "degree_n", "degrees_n", "degreen", "degreesn"}
 LON_UNITS = {"degrees_east", "degree_east", "degree_e", "degrees_e", "degreee", "degreese"}
-# Time units to seconds ("<unit> since <date>": the date is the start of the run).
-TIME_UNIT_SECONDS = {"second": 1.0, "sec": 1.0, "s": 1.0, "minute": 60.0, "min": 60.0,
-                     "hour": 3600.0, "hr": 3600.0, "h": 3600.0, "day": DAY, "d": DAY}
 # The contract's names and the --var option: which file variable holds each.
-FIELD_KEYS = (*GRID_FIELDS, "hs")
+# h is the fluid depth, surface the free-surface height h + hs (Williamson's
+# h), hs the bottom topography.
+FIELD_KEYS = ("h", "surface", *GRID_FIELDS[1:], "hs")
+# What each quantity measures, for its units (units.py).
+KINDS = {"h": "length", "surface": "length", "hs": "length", "u": "speed", "v": "speed",
+         "zeta": "rate"}
+# CF standard names (CF standard name table) that say what a height is. A
+# fluid depth: the distance from the free surface down to the bottom. A free
+# surface: the height of the fluid's top above the datum the topography is
+# measured from (geopotential_height is a shallow-water atmosphere's h + hs:
+# the free surface's geopotential over g).
+DEPTH_STANDARD_NAMES = {"sea_floor_depth_below_sea_surface", "depth_below_sea_surface",
+                        "lwe_thickness_of_atmosphere_mass_content_of_water"}
+SURFACE_STANDARD_NAMES = {"sea_surface_height_above_geoid", "sea_surface_height_above_mean_sea_level",
+                          "sea_surface_height_above_reference_ellipsoid",
+                          "sea_surface_height_above_geopotential_datum", "geopotential_height",
+                          "height_above_geoid"}
+STANDARD_NAMES = {"u": {"eastward_wind", "eastward_sea_water_velocity"},
+                  "v": {"northward_wind", "northward_sea_water_velocity"},
+                  "zeta": {"atmosphere_relative_vorticity", "ocean_relative_vorticity"},
+                  "hs": {"surface_altitude"}, "h": DEPTH_STANDARD_NAMES,
+                  "surface": SURFACE_STANDARD_NAMES}
+# Names of a cell list's area variable when no cell_measures names it.
+AREA_NAMES = ("cell_area", "area", "areaCell")
 
 
 def parse_names(text: str | None) -> dict[str, str]:
@@ -199,16 +242,22 @@ def parse_names(text: str | None) -> dict[str, str]:
         if key in out:
             raise ValidationError(f"--var {text!r}: {key} given twice")
         out[key] = name
+    if "h" in out and "surface" in out:
+        raise ValidationError(f"--var {text!r}: give the depth h or the free surface surface, "
+                              f"not both")
     return out
 
 
 def read(path: str | os.PathLike, names: dict[str, str] | None = None,
-         time_days: float | None = None) -> FieldFile:
+         time_days: float | None = None, start_date: str | None = None) -> FieldFile:
     """Read and check one field or run file; raises ValidationError.
 
-    names maps the contract's field names (h, u, v, zeta, hs) to the file's
-    (another model's output); time_days is the day of a file without a time
-    coordinate (one field per variable)."""
+    names maps the contract's field names (h, surface, u, v, zeta, hs) to
+    the file's (another model's output): when given, only the variables it
+    names and the unambiguous u, v, zeta are read, never a topography it
+    does not name. time_days is the day of a file without a time coordinate
+    (one field per variable); start_date the date of the case's t = 0
+    (times.py)."""
     path = os.fspath(path)
     if not os.path.exists(path):
         raise ValidationError(f"{path}: no such file")
@@ -219,7 +268,7 @@ def read(path: str | os.PathLike, names: dict[str, str] | None = None,
     except OSError as e:
         raise ValidationError(f"{path}: not a readable netCDF file ({e})") from None
     try:
-        return _read_open(path, ds, names or {}, time_days)
+        return _read_open(path, ds, names, time_days, start_date)
     finally:
         ds.close()
 
@@ -234,15 +283,6 @@ def _coordinate(ds, path: str, names, units, standard: str) -> str:
             return n
     raise ValidationError(f"{path}: no variable '{names[0]}' (no {standard} coordinate: a 1-d "
                           f"variable named {'/'.join(names[:2])} or with units {sorted(units)[0]})")
-
-
-def _seconds_per_unit(units: str, path: str) -> float:
-    word = units.strip().lower().split(" since ")[0].strip()
-    for w in (word, word[:-1] if word.endswith("s") else word):
-        if w in TIME_UNIT_SECONDS:
-            return TIME_UNIT_SECONDS[w]
-    raise ValidationError(f"{path}: time units are {units!r}; expected seconds, minutes, hours "
-                          f"or days (since the start)")
 
 
 def _bounds_rows(ds, var, n: int, path: str) -> np.ndarray | None:
@@ -267,20 +307,40 @@ def _edges(rows: np.ndarray, centres: np.ndarray, path: str, what: str) -> np.nd
     return np.concatenate([rows[:, 0], rows[-1:, 1]])
 
 
-class _Layout:
-    """Where the grid is in the file, and how to turn it south-to-north, east from 0."""
+def _area_variable(ds, path: str, dims: tuple) -> str | None:
+    """The variable CF `cell_measures = "area: NAME"` of a field names (else
+    cell_area, or another AREA_NAMES with the grid's dimensions)."""
+    for var in ds.variables.values():
+        text = str(getattr(var, "cell_measures", ""))
+        m = re.search(r"area:\s*(\S+)", text)
+        if m:
+            name = m.group(1)
+            if name not in ds.variables:
+                raise ValidationError(f"{path}: {var.name} has cell_measures 'area: {name}' and "
+                                      f"there is no variable {name}")
+            return name
+    for name in AREA_NAMES:
+        if name in ds.variables and ds[name].dimensions == dims:
+            return name
+    return None
 
-    def __init__(self, ds, path: str):
-        self.lat_name = _coordinate(ds, path, LAT_NAMES, LAT_UNITS, "latitude")
-        self.lon_name = _coordinate(ds, path, LON_NAMES, LON_UNITS, "longitude")
+
+class _Layout:
+    """Where a lon-lat grid is in the file, and how to turn it south-to-north, east from 0."""
+
+    cells = False
+
+    def __init__(self, ds, path: str, lat_name: str, lon_name: str):
+        self.lat_name, self.lon_name = lat_name, lon_name
         latv, lonv = ds[self.lat_name], ds[self.lon_name]
         self.lat_dim, self.lon_dim = latv.dimensions[0], lonv.dimensions[0]
+        self.dims = (self.lat_dim, self.lon_dim)
         lat, lon = _as_float(latv), _as_float(lonv)
         if not (np.all(np.isfinite(lat)) and np.all(np.isfinite(lon))):
             raise ValidationError(f"{path}: lat or lon has non-finite values")
         step = np.diff(lat)
         if lat.size < 2 or not (np.all(step > 0) or np.all(step < 0)):
-            raise ValidationError(f"{path}: lat must be strictly monotonic inside (-90, 90)")
+            raise ValidationError(f"{path}: lat must be strictly monotonic within [-90, 90]")
         self.flip = lat[0] > lat[-1]
         lat_rows = _bounds_rows(ds, latv, lat.size, path)
         lon_rows = _bounds_rows(ds, lonv, lon.size, path)
@@ -295,6 +355,7 @@ class _Layout:
             rows = (lon_rows + (wrapped - lon)[:, None])[self.order]   # shifted by 360s
             lon_e = _edges(rows, wrapped[self.order], path, "lon")
         lon = wrapped[self.order]
+        self.bounds_given = lat_e is not None
         if lat_e is None:
             lat_e, kind = grid.latitude_bounds(lat, path)
         else:
@@ -319,15 +380,104 @@ class _Layout:
             values = values[..., ::-1, :]
         return values[..., self.order]
 
+    def areas(self, ds, path: str, radius: float) -> tuple[np.ndarray, str | None]:
+        """The exact cell areas from the edges, checked against the file's
+        area variable (cell_measures) when it has one; without bounds the
+        file's areas are the model's own and are used (a note says so) where
+        they differ from the areas of the edges worked out from the centres."""
+        area = grid.exact_cell_areas(self.lat_edges, self.lon_edges, radius)
+        name = _area_variable(ds, path, self.dims)
+        if name is None:
+            return area, None
+        stored = ds[name]
+        if stored.dimensions != self.dims:
+            raise ValidationError(f"{path}: {name} has dimensions {stored.dimensions}, "
+                                  f"expected {self.dims!r}")
+        stored = self.orient(_as_float(stored))
+        if not np.all(np.isfinite(stored)) or np.any(stored <= 0):
+            raise ValidationError(f"{path}: {name} has non-finite or non-positive values")
+        rel = np.max(np.abs(stored - area) / area)
+        if rel <= CELL_AREA_RTOL:
+            return area, None
+        if not self.bounds_given:
+            return stored, (f"{path}: the cell areas are the file's {name} (they differ from the "
+                            f"areas of the cells worked out from the centres by {rel:.3g})")
+        j = int(np.unravel_index(np.argmax(np.abs(stored - area) / area), area.shape)[0])
+        raise ValidationError(
+            f"{path}: {name} differs from the exact spherical area (radius {radius:g} m) "
+            f"of the cells its bounds give by {rel:.3g} relative (row lat={self.lat[j]:g})")
 
-def _grid_values(var, lay: _Layout, time_dim: str | None, path: str, label: str,
-                 with_time: bool) -> np.ndarray:
-    """A (time, lat, lon) or (lat, lon) field, singleton levels dropped, oriented."""
+
+class _CellLayout:
+    """An unstructured cell list (MPAS, ICON, a cubed sphere written as cells):
+    CF auxiliary coordinates lat(cell), lon(cell) over one dimension, the
+    areas from cell_measures (or cell_area), else from the vertex bounds."""
+
+    cells = True
+    flip = False
+    lat_edges = lon_edges = None
+    bounds_given = False
+
+    def __init__(self, ds, path: str, lat_name: str, lon_name: str):
+        self.lat_name, self.lon_name = lat_name, lon_name
+        latv, lonv = ds[lat_name], ds[lon_name]
+        self.cell_dim = latv.dimensions[0]
+        self.dims = (self.cell_dim,)
+        lat, lon = _as_float(latv), _as_float(lonv)
+        if not (np.all(np.isfinite(lat)) and np.all(np.isfinite(lon))) or np.any(np.abs(lat) > 90.0):
+            raise ValidationError(f"{path}: lat or lon of the cells are not finite latitudes in "
+                                  f"[-90, 90] and longitudes")
+        self.lat, self.lon = lat, np.mod(lon, 360.0)
+        self.kind = f"cell list {lat.size}"
+        self.latv, self.lonv = latv, lonv
+
+    def orient(self, values: np.ndarray) -> np.ndarray:
+        return values
+
+    def areas(self, ds, path: str, radius: float) -> tuple[np.ndarray, str | None]:
+        name = _area_variable(ds, path, self.dims)
+        if name is not None:
+            stored = ds[name]
+            if stored.dimensions != self.dims:
+                raise ValidationError(f"{path}: {name} has dimensions {stored.dimensions}, "
+                                      f"expected ({self.cell_dim!r},)")
+            a = _as_float(stored)
+            if not np.all(np.isfinite(a)) or np.any(a <= 0):
+                raise ValidationError(f"{path}: {name} has non-finite or non-positive values")
+            return a, f"{path}: a cell list of {a.size} cells, weighted by its {name}"
+        bl, bo = getattr(self.latv, "bounds", None), getattr(self.lonv, "bounds", None)
+        if bl and bo and bl in ds.variables and bo in ds.variables:
+            vl, vo = _as_float(ds[bl]), _as_float(ds[bo])
+            if vl.shape != vo.shape or vl.ndim != 2 or vl.shape[0] != self.lat.size or vl.shape[1] < 3:
+                raise ValidationError(f"{path}: {bl} and {bo} are not (cell, vertices) bounds "
+                                      f"of the {self.lat.size} cells")
+            a = grid.polygon_areas(vl, vo, radius)
+            return a, (f"{path}: a cell list of {a.size} cells, weighted by the spherical areas of "
+                       f"its vertex bounds {bl}, {bo}")
+        raise ValidationError(f"{path}: a cell list (lat and lon over one dimension "
+                              f"{self.cell_dim}) needs its cell areas: CF cell_measures "
+                              f"'area: NAME' on the fields, a variable cell_area({self.cell_dim}), "
+                              f"or vertex bounds on lat and lon")
+
+
+def _layout(ds, path: str):
+    lat_name = _coordinate(ds, path, LAT_NAMES, LAT_UNITS, "latitude")
+    lon_name = _coordinate(ds, path, LON_NAMES, LON_UNITS, "longitude")
+    if ds[lat_name].dimensions == ds[lon_name].dimensions:
+        return _CellLayout(ds, path, lat_name, lon_name)
+    return _Layout(ds, path, lat_name, lon_name)
+
+
+def _values(var, lay, time_dim: str | None, path: str, label: str, with_time: bool) -> np.ndarray:
+    """A (time, lat, lon) / (time, cell) field or its (lat, lon) / (cell) form,
+    singleton levels dropped, oriented."""
     dims = var.dimensions
-    want = f"(time, {lay.lat_dim}, {lay.lon_dim})" if with_time else f"({lay.lat_dim}, {lay.lon_dim})"
-    if dims[-2:] != (lay.lat_dim, lay.lon_dim):
+    k = len(lay.dims)
+    space = "(" + ", ".join(lay.dims) + ")"
+    want = f"(time, {space[1:]}" if with_time else space
+    if dims[-k:] != lay.dims:
         raise ValidationError(f"{path}: {label} has dimensions {dims}, expected {want}")
-    lead = [(d, n) for d, n in zip(dims[:-2], var.shape[:-2])]
+    lead = [(d, n) for d, n in zip(dims[:-k], var.shape[:-k])]
     extra = [(d, n) for d, n in lead if d != time_dim and n != 1]
     if extra:
         raise ValidationError(f"{path}: {label} has dimension {extra[0][0]} of size "
@@ -335,51 +485,79 @@ def _grid_values(var, lay: _Layout, time_dim: str | None, path: str, label: str,
                               f"first (e.g. cdo sellevidx,1)")
     values = _as_float(var)
     nt = [n for d, n in lead if d == time_dim]
-    values = values.reshape(nt + list(values.shape[-2:]))
+    values = values.reshape(nt + list(values.shape[-k:]))
     return lay.orient(values)
 
 
-def _read_open(path: str, ds, names: dict[str, str], time_days: float | None) -> FieldFile:
-    attrs = _attrs(ds)
-    nonfinite: list[str] = []
-    lay = _Layout(ds, path)
-    radius = float(attrs.get("radius", RADIUS))
-    area = grid.exact_cell_areas(lay.lat_edges, lay.lon_edges, radius)
-
-    if "cell_area" in ds.variables:
-        stored = ds["cell_area"]
-        if stored.dimensions != (lay.lat_dim, lay.lon_dim):
-            raise ValidationError(f"{path}: cell_area has dimensions {stored.dimensions}, "
-                                  f"expected ({lay.lat_dim!r}, {lay.lon_dim!r})")
-        stored = lay.orient(_as_float(stored))
-        if not np.all(np.isfinite(stored)):
-            raise ValidationError(f"{path}: cell_area has non-finite values")
-        rel = np.max(np.abs(stored - area) / area)
-        if rel > CELL_AREA_RTOL:
-            j = int(np.unravel_index(np.argmax(np.abs(stored - area) / area), area.shape)[0])
-            raise ValidationError(
-                f"{path}: cell_area differs from the exact spherical area (radius {radius:g} m) "
-                f"by {rel:.3g} relative (row lat={lay.lat[j]:g})")
-
-    time_dim = None
+def _time(ds, path: str, time_days: float | None, start_date: str | None, notes: list[str]):
+    """(seconds since start, time dimension or None)."""
     if "time" in ds.variables:
         tv = ds["time"]
         if tv.ndim != 1:
             raise ValidationError(f"{path}: time must have one dimension")
-        time_dim = tv.dimensions[0]
-        units = str(getattr(tv, "units", "seconds"))
-        time = _as_float(tv) * _seconds_per_unit(units, path)
-        if not np.all(np.isfinite(time)):
+        raw = _as_float(tv)
+        if not np.all(np.isfinite(raw)):
             raise ValidationError(f"{path}: time has non-finite values")
+        time, note = times.seconds_since_start(raw, str(getattr(tv, "units", "seconds")),
+                                               getattr(tv, "calendar", None), path, start_date)
+        if note:
+            notes.append(note)
         if time.size and np.any(np.diff(time) <= 0):
             raise ValidationError(f"{path}: time is not strictly increasing")
-    elif time_days is not None:
-        time = np.array([float(time_days) * DAY])
-    else:
-        raise ValidationError(f"{path}: no time coordinate; give --time-days D, the day of "
-                              f"its fields")
+        return time, tv.dimensions[0]
+    if time_days is not None:
+        return np.array([float(time_days) * DAY]), None
+    raise ValidationError(f"{path}: no time coordinate; give --time-days D, the day of "
+                          f"its fields")
+
+
+def _find(ds, key: str, names: dict[str, str] | None, lay) -> str | None:
+    """The file's variable for a quantity: the one --var names; else the
+    contract's name; else one on the grid with the quantity's standard name.
+    The contract's h is the depth unless its standard name is a free
+    surface's. A file with both a depth and a surface by standard name only
+    is read for its surface (nothing to add). hs is never taken unnamed
+    when --var names anything: no variable the user did not name is added."""
+    if names and key in names:
+        return names[key]
+
+    def by_standard_name(k):
+        for name, v in ds.variables.items():
+            if set(lay.dims) <= set(v.dimensions) and \
+                    str(getattr(v, "standard_name", "")) in STANDARD_NAMES[k]:
+                return name
+        return None
+
+    if key == "hs":
+        if names:
+            return None
+        return "hs" if "hs" in ds.variables else by_standard_name("hs")
+    if key in ("h", "surface"):
+        if names and ("h" in names or "surface" in names):
+            return None
+        if "h" in ds.variables:
+            is_surface = str(getattr(ds["h"], "standard_name", "")) in SURFACE_STANDARD_NAMES
+            return "h" if (key == "surface") == is_surface else None
+        surface = by_standard_name("surface")
+        if key == "surface":
+            return surface
+        return None if surface else by_standard_name("h")
+    return key if key in ds.variables else by_standard_name(key)
+
+
+def _read_open(path: str, ds, names: dict[str, str] | None, time_days: float | None,
+               start_date: str | None) -> FieldFile:
+    attrs = _attrs(ds)
+    nonfinite: list[str] = []
+    notes: list[str] = []
+    lay = _layout(ds, path)
+    radius = float(attrs.get("radius", RADIUS))
+    area, note = lay.areas(ds, path, radius)
+    if note:
+        notes.append(note)
+    time, time_dim = _time(ds, path, time_days, start_date, notes)
     days = time / DAY
-    if "days" in ds.variables:
+    if "days" in ds.variables and str(getattr(ds["days"], "units", "days")).strip() == "days":
         stored_days = _as_float(ds["days"])
         if stored_days.shape != time.shape or (
                 time.size and np.max(np.abs(stored_days - days)) > DAYS_TOL * max(1.0, days.max())):
@@ -387,42 +565,64 @@ def _read_open(path: str, ds, names: dict[str, str], time_days: float | None) ->
 
     fields = {}
     hs = None
-    used = {lay.lat_name, lay.lon_name, "time", "cell_area", "days"}
+    used = {lay.lat_name, lay.lon_name, "time", "days"}
+    area_name = _area_variable(ds, path, lay.dims)
+    if area_name:
+        used.add(area_name)
     for key in FIELD_KEYS:
-        name = names.get(key, key)
+        name = _find(ds, key, names, lay)
+        if name is None:
+            continue
         if name not in ds.variables:
-            if key in names:
+            if names and key in names:
                 raise ValidationError(f"{path}: no variable '{name}' (--var {key}={name})")
             continue
+        var = ds[name]
+        sn = str(getattr(var, "standard_name", ""))
+        if key == "h" and sn in SURFACE_STANDARD_NAMES:
+            raise ValidationError(f"{path}: {name} has standard_name {sn}, a free surface, not a "
+                                  f"depth: give --var surface={name}")
+        if key == "surface" and sn in DEPTH_STANDARD_NAMES:
+            raise ValidationError(f"{path}: {name} has standard_name {sn}, a fluid depth, not a "
+                                  f"free surface: give --var h={name}")
         used.add(name)
         label = name if name == key else f"{name} (as {key})"
-        var = ds[name]
         if key == "hs":
-            values = _grid_values(var, lay, time_dim, path, label, with_time=False)
-            if values.ndim == 3:  # constant in time by the contract: keep the first
+            values = _values(var, lay, time_dim, path, label, with_time=False)
+            if values.ndim == len(lay.dims) + 1:  # constant in time by the contract: keep the first
                 if values.shape[0] < 1 or np.any(np.abs(values - values[:1]) > 0):
                     raise ValidationError(f"{path}: hs varies in time")
                 values = values[0]
-            hs = values
-            note = _nonfinite_note("hs", hs, None)
         else:
-            values = _grid_values(var, lay, time_dim, path, label, with_time=True)
-            if values.ndim == 2:
+            values = _values(var, lay, time_dim, path, label, with_time=True)
+            if values.ndim == len(lay.dims):
                 if time.size != 1:
                     raise ValidationError(f"{path}: {label} has no time dimension")
                 values = values[None]
             if values.shape[0] != time.size:
                 raise ValidationError(f"{path}: {label} has {values.shape[0]} times, time has "
                                       f"{time.size}")
+        values, note = units.convert(values, getattr(var, "units", None), KINDS[key], f"{path}: {label}")
+        if note:
+            notes.append(note)
+        if key == "hs":
+            hs = values
+            note = _nonfinite_note("hs", hs, None)
+        else:
             fields[key] = values
             note = _nonfinite_note(key, values, days)
         if note:
             nonfinite.append(note)
+    if names and "hs" not in names and any(
+            str(getattr(v, "standard_name", "")) == "surface_altitude" or n == "hs"
+            for n, v in ds.variables.items() if n not in used):
+        notes.append(f"{path}: its topography variable is not read (--var names no hs): "
+                     f"nothing is added to the height named")
 
     # Any other numeric variable of the root group is scanned too ("anywhere").
+    bounds = {getattr(ds[lay.lat_name], "bounds", ""), getattr(ds[lay.lon_name], "bounds", "")}
     for name, var in ds.variables.items():
-        if name in used or name.endswith("_bnds") or name == getattr(ds[lay.lat_name], "bounds", "") \
-                or name == getattr(ds[lay.lon_name], "bounds", ""):
+        if name in used or name.endswith("_bnds") or name in bounds:
             continue
         if var.dimensions and var.dtype.kind in "fiu":
             note = _nonfinite_note(name, _as_float(var), None)
@@ -435,10 +635,14 @@ def _read_open(path: str, ds, names: dict[str, str], time_days: float | None) ->
     return FieldFile(path=path, attrs=attrs, time=time, days=days, lat=lay.lat, lon=lay.lon,
                      area=area, fields=fields, hs=hs, groups=groups, nonfinite=nonfinite,
                      lat_edges=lay.lat_edges, lon_edges=lay.lon_edges, grid=lay.kind,
-                     timeless="time" not in ds.variables)
+                     timeless="time" not in ds.variables, cells=lay.cells, notes=notes)
 
 
 def on_same_grid(a: FieldFile, b: FieldFile) -> bool:
+    if a.cells or b.cells:
+        return (a.cells and b.cells and a.lat.shape == b.lat.shape
+                and np.max(np.abs(a.lat - b.lat)) <= grid.COORD_TOL_DEG
+                and np.max(np.abs(np.mod(a.lon - b.lon + 180.0, 360.0) - 180.0)) <= grid.COORD_TOL_DEG)
     return (a.lat.shape == b.lat.shape and a.lon.shape == b.lon.shape
             and np.max(np.abs(a.lat_edges - b.lat_edges)) <= grid.COORD_TOL_DEG
             and np.max(np.abs(a.lon_edges - b.lon_edges)) <= grid.COORD_TOL_DEG)
@@ -456,6 +660,10 @@ def remapped(f: FieldFile, to: FieldFile) -> FieldFile:
 
 def same_grid(a: FieldFile, b: FieldFile) -> None:
     """Raise unless a and b are on the same lat-lon grid."""
+    if a.cells or b.cells:
+        if not on_same_grid(a, b):
+            raise ValidationError(f"grid mismatch: {a.path} is a {a.grid}, {b.path} a {b.grid}")
+        return
     if a.lat.shape != b.lat.shape or a.lon.shape != b.lon.shape:
         raise ValidationError(
             f"grid mismatch: {a.path} is {a.lat.size}x{a.lon.size}, "

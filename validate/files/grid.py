@@ -111,17 +111,54 @@ def gaussian_bounds(n: int) -> np.ndarray:
 
 
 def latitude_bounds(lat: np.ndarray, where: str) -> tuple[np.ndarray, str]:
-    """(edges south to north, kind) of latitude centres given south to north."""
+    """(edges south to north, kind) of latitude centres given south to north.
+
+    A grid whose first or last row is a pole (lat = -90 or 90: the pole
+    points of a regular grid that includes them) gets the half-cells at the
+    poles: the edges are midway between rows, and the pole row's cell is the
+    polar cap from the pole to the first midpoint, shared by its nlon points
+    (each point is the pole; each gets 1/nlon of the cap)."""
     lat = np.asarray(lat, dtype=float)
     n = lat.size
-    if n < 2 or np.any(np.diff(lat) <= 0) or lat[0] <= -90.0 or lat[-1] >= 90.0:
-        raise ValidationError(f"{where}: lat must be strictly monotonic inside (-90, 90)")
+    if n < 2 or np.any(np.diff(lat) <= 0) or lat[0] < -90.0 - COORD_TOL_DEG \
+            or lat[-1] > 90.0 + COORD_TOL_DEG:
+        raise ValidationError(f"{where}: lat must be strictly monotonic within [-90, 90]")
+    south_pole = abs(lat[0] + 90.0) <= COORD_TOL_DEG
+    north_pole = abs(lat[-1] - 90.0) <= COORD_TOL_DEG
+    mid = 0.5 * (lat[1:] + lat[:-1])
+    edges = np.concatenate([[-90.0], mid, [90.0]])
+    if south_pole or north_pole:
+        if south_pole and north_pole and \
+                np.max(np.abs(lat - np.linspace(-90.0, 90.0, n))) <= COORD_TOL_DEG:
+            return edges, "regular with pole points"
+        return edges, "irregular latitudes with pole points"
     if np.max(np.abs(lat - regular_centres(n, -90.0, 90.0))) <= COORD_TOL_DEG:
         return regular_bounds(n, -90.0, 90.0), "regular"
     if np.max(np.abs(lat - gaussian_latitudes(n))) <= GAUSSIAN_TOL_DEG:
         return gaussian_bounds(n), "Gaussian"
-    mid = 0.5 * (lat[1:] + lat[:-1])
-    return np.concatenate([[-90.0], mid, [90.0]]), "irregular latitudes"
+    return edges, "irregular latitudes"
+
+
+def unit_vectors(lat_deg: np.ndarray, lon_deg: np.ndarray) -> np.ndarray:
+    """Points on the unit sphere, shape (..., 3)."""
+    th, la = np.radians(lat_deg), np.radians(lon_deg)
+    return np.stack([np.cos(th) * np.cos(la), np.cos(th) * np.sin(la), np.sin(th)], axis=-1)
+
+
+def polygon_areas(lat_vertices: np.ndarray, lon_vertices: np.ndarray, radius: float) -> np.ndarray:
+    """Areas [m^2] of spherical polygons (cells of a cell list, CF vertex bounds
+    (ncells, nv), great-circle edges), as the sum of the fan of triangles from
+    the first vertex; each triangle's spherical excess E by Van Oosterom and
+    Strackee (1983): tan(E/2) = a.(b x c) / (1 + a.b + b.c + c.a). Repeated
+    vertices (a cell of fewer corners padded with its last) add nothing."""
+    p = unit_vectors(lat_vertices, lon_vertices)
+    a = p[:, :1, :]
+    b, c = p[:, 1:-1, :], p[:, 2:, :]
+    triple = np.einsum("nkj,nkj->nk", np.broadcast_to(a, b.shape), np.cross(b, c))
+    den = 1.0 + np.einsum("nkj,nkj->nk", np.broadcast_to(a, b.shape), b) \
+        + np.einsum("nkj,nkj->nk", b, c) + np.einsum("nkj,nkj->nk", c, np.broadcast_to(a, c.shape))
+    excess = 2.0 * np.arctan2(triple, den)
+    return radius * radius * np.abs(excess.sum(axis=1))
 
 
 def longitude_bounds(lon: np.ndarray, where: str) -> np.ndarray:

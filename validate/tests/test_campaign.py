@@ -183,7 +183,10 @@ def test_catalog_is_the_solvers_reading():
     assert {c["id"] for c in entries if c["physics"]["forcing"]} == {"W4"}
     assert [v["days"] for v in gal["variants"]] == [5, 6]
     assert gal["variants"][1]["output_days"] == [4, 5, 6] and gal["variants"][1]["perturbed"] is True
-    assert gal["spectral"] == {"dissipation": "diffusion", "coefficient": 1e5}
+    assert gal["spectral"] == {"dissipation": "diffusion", "coefficient": 1e5, "scheme": "si-leapfrog"}
+    # issue 32: the unperturbed jet's spectral runs are inviscid, W5's use RK4
+    assert gal["variants"][0]["spectral"]["dissipation"] == "none" and "spectral" not in gal["variants"][1]
+    assert catalog.entry(entries, "W5")["spectral"]["scheme"] == "rk4" and gal["saturates"] == {}
     assert catalog.entry(entries, "W7")["available"] is False
     with pytest.raises(Exception, match="unknown case"):
         catalog.entry(entries, "W99")

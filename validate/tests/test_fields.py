@@ -127,17 +127,19 @@ def test_days_inconsistent_with_time_fails(tmp_path):
         fields.read(p)
 
 
-@pytest.mark.parametrize("units, factor", [("days since 2000-01-01", 86400.0),
-                                           ("hours since 1979-01-01 00:00:00", 3600.0),
-                                           ("minutes", 60.0), ("s", 1.0)])
-def test_time_in_other_cf_units(tmp_path, units, factor):
-    """CF units '<unit> since <date>': the date is the start; times convert to seconds."""
+@pytest.mark.parametrize("units, factor, start", [("days since 2000-01-01", 86400.0, None),
+                                                  ("hours since 1979-01-01 00:00:00", 3600.0,
+                                                   "1979-01-01"),
+                                                  ("minutes", 60.0, None), ("s", 1.0, None)])
+def test_time_in_other_cf_units(tmp_path, units, factor, start):
+    """CF units '<unit> since <date>' are dates, counted from the case's start (the
+    contract's 2000-01-01, or --start-date); units without a date are since the start."""
     import netCDF4
     p = syn.write(tmp_path / "f.nc", [0, 1], syn.constant_fields(2), write_days=False)
     with netCDF4.Dataset(p, "a") as ds:
         ds["time"].units = units
         ds["time"][:] = [0.0, 86400.0 / factor]
-    assert np.allclose(fields.read(p).days, [0.0, 1.0], rtol=1e-15, atol=0)
+    assert np.allclose(fields.read(p, start_date=start).days, [0.0, 1.0], rtol=1e-15, atol=0)
 
 
 def test_time_in_unknown_units_fails(tmp_path):

@@ -104,10 +104,20 @@ def test_zeta_and_topography(tmp_path, capsys):
                        "--reference", ref)[1])
     assert r["l1_zeta"] == pytest.approx(1.0, rel=RTOL) and r["l1_h"] == 0.0
     assert r["height_measure"] == "h+hs"
-    # Topography in one file only cannot be compared.
-    no_hs = syn.write(tmp_path / "nohs.nc", [0, 5], fl, attrs=syn.run_attrs(),
-                      diag=syn.diagnostics())
+    # A run that gives a depth and no topography is scored depth against the
+    # reference's depth (nothing added that the file does not have), and says so.
+    no_hs = syn.write(tmp_path / "nohs.nc", [0, 5], dict(fl, h=fl["h"] * 1.01),
+                      attrs=syn.run_attrs(), diag=syn.diagnostics())
     code, out, err = cli(capsys, no_hs, "--reference", ref)
+    r = json.loads(out)
+    assert code == 0 and r["height_measure"] == "h"
+    assert r["l1_h"] == pytest.approx(0.01, rel=1e-12)   # 1 % of the depth, not of h + hs
+    assert any("gives a depth and no topography" in n for n in r["notes"])
+    # A topography in the run only cannot be compared.
+    no_ref_hs = syn.write(tmp_path / "nohsref.nc", [0, 5], fl)
+    run_hs = syn.write(tmp_path / "runhs.nc", [0, 5], fl, hs=hs, attrs=syn.run_attrs(),
+                       diag=syn.diagnostics())
+    code, out, err = cli(capsys, run_hs, "--reference", no_ref_hs)
     assert code == 2 and out == "" and "topography" in err
 
 

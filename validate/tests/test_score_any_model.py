@@ -6,6 +6,7 @@ time units, remapped conservatively to the reference's 1-degree grid
 from __future__ import annotations
 
 import json
+from pathlib import Path
 import shutil
 import subprocess
 
@@ -178,7 +179,8 @@ def test_external_model_on_a_gaussian_grid(tmp_path, capsys, ref):
     also far from zero (first order), and the grid mistakes this would hide (a flipped
     latitude, a 180-degree shift) give linf(h) = 0.08 and 0.049 (measured)."""
     path, _, _ = write_external(tmp_path / "model.nc", 64)
-    code, s, err = cli(capsys, path, "--reference", ref, "--var", "h=height,u=ucomp,v=vcomp")
+    code, s, err = cli(capsys, path, "--reference", ref, "--var", "h=height,u=ucomp,v=vcomp",
+                       "--start-date", "1990-01-01")
     assert code == 0, err
     assert s["per_time"][-1]["time_days"] == 2.0 and len(s["per_time"]) == 3
     assert any("Gaussian 64x128 grid remapped" in n for n in s["notes"]), s["notes"]
@@ -186,12 +188,12 @@ def test_external_model_on_a_gaussian_grid(tmp_path, capsys, ref):
     assert 1e-4 < s["linf_h"] < 1.6e-2, s["linf_h"]
     assert 1e-5 < s["l2_h"] < s["linf_h"]
     # the grid's areas: Gaussian cells have exactly the quadrature weights as areas
-    f = fields.read(path, {"h": "height", "u": "ucomp", "v": "vcomp"})
+    f = fields.read(path, {"h": "height", "u": "ucomp", "v": "vcomp"}, start_date="1990-01-01")
     _, w = np.polynomial.legendre.leggauss(64)
     assert np.allclose(f.area.sum(axis=1) / (2 * np.pi * syn.RADIUS ** 2), w, rtol=1e-12,
                        atol=0)
     # a wrong name is bad input naming the option
-    code, s, err = cli(capsys, path, "--reference", ref, "--var", "h=hgt")
+    code, s, err = cli(capsys, path, "--reference", ref, "--var", "h=hgt", "--start-date", "1990-01-01")
     assert code == 2 and s is None and "no variable 'hgt' (--var h=hgt)" in err
     code, s, err = cli(capsys, path, "--reference", ref, "--var", "q=height")
     assert code == 2 and "is not KEY=NAME" in err
@@ -238,3 +240,25 @@ def test_remap_conserves_keeps_constants_and_nests():
     assert g[0] == -90.0 and g[-1] == 90.0 and np.all(np.diff(g) > 0)
     lat_g = grid.gaussian_latitudes(64)
     assert np.all((g[:-1] < lat_g) & (lat_g < g[1:]))
+
+
+STSWM_W5 = Path(__file__).resolve().parents[2] / "tests" / "spectral" / "stswm" / "stswm_case5_T213_day5_1deg.nc"
+W5_T213 = Path(__file__).resolve().parents[2] / "reference" / "data" / "W5_T213.nc"
+
+
+@pytest.mark.skipif(not (STSWM_W5.is_file() and W5_T213.is_file()), reason="needs the STSWM and W5 files")
+def test_stswm_surface_or_depth_plus_hs_give_one_figure(capsys):
+    """NCAR STSWM's W5 T213 (h_surface = h_depth + hs) against the stored T213: the
+    free surface named as such and the depth with its hs are the same figure (to the
+    rounding of the sum, 1e-12); the surface named as a depth adds nothing (issue 33:
+    it used to add the mountain a second time), and says the file's hs was not read."""
+    base = ("--reference", W5_T213, "--time-days", 5)
+    code, a, err = cli(capsys, STSWM_W5, *base, "--var", "surface=h_surface")
+    assert code == 0, err
+    code, b, err = cli(capsys, STSWM_W5, *base, "--var", "h=h_depth,hs=hs")
+    assert code == 0, err
+    assert a["height_measure"] == b["height_measure"] == "h+hs"
+    assert 1e-5 < a["l2_h"] < 1e-3 and abs(a["l2_h"] - b["l2_h"]) <= 1e-12 * a["l2_h"]
+    code, c, err = cli(capsys, STSWM_W5, *base, "--var", "h=h_surface")
+    assert code == 0 and c["height_measure"] == "h"
+    assert any("topography variable is not read" in n for n in c["notes"])
