@@ -9,6 +9,8 @@
 
 namespace sphsw::spectral {
 
+using format::put_text;
+
 CoefficientRecorder::CoefficientRecorder(int truncation, double radius, double gravity)
     : truncation_(truncation), wind_truncation_(truncation + 1), radius_(radius), gravity_(gravity) {
   const auto n = static_cast<std::size_t>(truncation);
@@ -48,10 +50,6 @@ void CoefficientRecorder::record(double t, const ModelState& state, const Coeffi
 }
 
 namespace {
-
-void put_text(int ncid, int varid, const std::string& key, const std::string& value) {
-  format::nc_check(nc_put_att_text(ncid, varid, key.c_str(), value.size(), value.c_str()), "attribute " + key);
-}
 
 // (time, coefficient, part) doubles from complex coefficients, time-major.
 std::vector<double> interleaved(const std::vector<Coefficients>& series) {

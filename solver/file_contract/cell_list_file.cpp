@@ -11,10 +11,6 @@ namespace sphsw::format {
 
 namespace {
 
-void put_text(int ncid, int varid, const std::string& key, const std::string& value) {
-  nc_check(nc_put_att_text(ncid, varid, key.c_str(), value.size(), value.c_str()), "attribute " + key);
-}
-
 std::vector<double> read_coordinate(int ncid, const std::string& path, const char* name) {
   int varid = 0;
   if (nc_inq_varid(ncid, name, &varid) != NC_NOERR)
@@ -86,12 +82,7 @@ void write_contents(int ncid, const CellListFile& f) {
     put_text(ncid, id, "cell_methods", var.time_dependent ? "time: point area: point" : "area: point");
     ids.push_back(id);
   }
-  put_text(ncid, NC_GLOBAL, "Conventions", "CF-1.8");
-  for (const auto& [k, v] : f.attributes.text) put_text(ncid, NC_GLOBAL, k, v);
-  for (const auto& [k, v] : f.attributes.numbers)
-    nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, 1, &v), "attribute " + k);
-  for (const auto& [k, v] : f.attributes.number_lists)
-    nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, v.size(), v.data()), "attribute " + k);
+  put_global_attributes(ncid, f.attributes);
 
   std::vector<double> days(f.time_seconds.size());
   for (std::size_t i = 0; i < days.size(); ++i) days[i] = f.time_seconds[i] / 86400.0;

@@ -57,11 +57,20 @@ int define_variable(int ncid, const std::string& name, int type, const std::vect
   return varid;
 }
 
-namespace {
-
 void put_text(int ncid, int varid, const std::string& key, const std::string& value) {
   nc_check(nc_put_att_text(ncid, varid, key.c_str(), value.size(), value.c_str()), "attribute " + key);
 }
+
+void put_global_attributes(int ncid, const Attributes& a) {
+  put_text(ncid, NC_GLOBAL, "Conventions", "CF-1.8");
+  for (const auto& [k, v] : a.text) put_text(ncid, NC_GLOBAL, k, v);
+  for (const auto& [k, v] : a.numbers)
+    nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, 1, &v), "attribute " + k);
+  for (const auto& [k, v] : a.number_lists)
+    nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, v.size(), v.data()), "attribute " + k);
+}
+
+namespace {
 
 void write_contents(int ncid, const FieldFile& f) {
   const auto& g = f.grid;
@@ -107,12 +116,7 @@ void write_contents(int ncid, const FieldFile& f) {
     v_fields.push_back(id);
   }
 
-  put_text(ncid, NC_GLOBAL, "Conventions", "CF-1.8");
-  for (const auto& [k, v] : f.attributes.text) put_text(ncid, NC_GLOBAL, k, v);
-  for (const auto& [k, v] : f.attributes.numbers)
-    nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, 1, &v), "attribute " + k);
-  for (const auto& [k, v] : f.attributes.number_lists)
-    nc_check(nc_put_att_double(ncid, NC_GLOBAL, k.c_str(), NC_DOUBLE, v.size(), v.data()), "attribute " + k);
+  put_global_attributes(ncid, f.attributes);
 
   if (f.add_groups) f.add_groups(ncid); // groups define their own variables
 

@@ -58,8 +58,13 @@ GridVariable zonal_wind_variable();  // u
 GridVariable meridional_wind_variable(); // v
 GridVariable vorticity_variable();   // zeta
 
-// netCDF helpers for writers of extra groups.
+// netCDF helpers for writers of extra groups and of other layouts
+// (cell_list_file.hpp).
 void nc_check(int status, const std::string& what);
+// A text attribute of a variable (or NC_GLOBAL).
+void put_text(int ncid, int varid, const std::string& key, const std::string& value);
+// Conventions = CF-1.8 and every attribute of 'a' on the root group.
+void put_global_attributes(int ncid, const Attributes& a);
 int define_variable(int ncid, const std::string& name, int type, const std::vector<int>& dims,
                     const std::string& units, const std::string& long_name);
 
