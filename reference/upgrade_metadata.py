@@ -18,7 +18,7 @@ It is how the stored spectral references reference/data/{W5,W6}_T213.nc and
 GAL_perturbed1_T256.nc were brought up to date: rerunning them takes about
 an hour (reference/spectral/regenerate_references.sh). Only attributes are
 written (netCDF-4 attributes live apart from the data), on a copy that is
-renamed over the file when complete; `python3 -m validate bitwise OLD NEW
+renamed over the file when complete; `validate/sphsw-validate bitwise OLD NEW
 --ignore-attributes` shows the data unchanged.
 
     reference/upgrade_metadata.py [--root DIR ...] FILE.nc ...

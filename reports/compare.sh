@@ -5,7 +5,7 @@
 #   bash reports/compare.sh main .          # main against the working tree as it is
 #
 # Installs what is missing (tests/install_dependencies.sh), then runs
-# `python3 -m validate compare BASE HEAD --report-dir reports/compare-<BASE>-<HEAD>`:
+# `validate/sphsw-validate compare BASE HEAD --report-dir reports/compare-<BASE>-<HEAD>`:
 # both revisions checked out and built once under build/compare/, the smoke
 # tier run for each on HEAD's ruler, one class per run printed as a table.
 # The report folder holds index.html (the changed runs' errors side by
@@ -24,4 +24,4 @@ shift 2
 bash "$root/tests/install_dependencies.sh"
 name=$(printf '%s-%s' "$(basename "$base")" "$(basename "$head")" | tr -c 'A-Za-z0-9._-' '_' | cut -c1-80)
 cd "$root"
-exec /usr/bin/python3 -m validate compare "$base" "$head" --report-dir "reports/compare-$name" "$@"
+exec validate/sphsw-validate compare "$base" "$head" --report-dir "reports/compare-$name" "$@"

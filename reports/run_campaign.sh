@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: builds sphsw (tests/build.sh installs what is missing), runs
-# the smoke tier of the verification campaign (validate/tiers.toml: every
+# the smoke tier of the verification campaign (validate/sphsw_validate/tiers.toml: every
 # available case of the catalog at the smallest rung of its ladder, to its
 # first output day, plus the spectral model at T42; seconds of runs on 2
 # cores once built) and writes the report reports/<tier>-<commit>/index.{md,html} with
@@ -16,7 +16,7 @@ tier=${SPHSW_TIER:-smoke}
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 status=0
-/usr/bin/python3 -m validate campaign --tier "$tier" "$@" | tee "$log" || status=${PIPESTATUS[0]}
+validate/sphsw-validate campaign --tier "$tier" "$@" | tee "$log" || status=${PIPESTATUS[0]}
 report=$(sed -n 's/^report: *\([^ ]*\).*/\1/p' "$log")
 echo
 if [ -n "$report" ]; then

@@ -1,7 +1,7 @@
 // The spectral coefficients of a run's output states, stored beside its
 // 1-degree fields (sphsw-spectral run --coefficients; group `coefficients`
 // of docs/user/file_contract.md) so that a scorer can synthesise the
-// reference exactly at any model's points (validate/files/spectral.py).
+// reference exactly at any model's points (validate/sphsw_validate/files/spectral.py).
 //
 // Fields, in libsharp's orthonormal convention (harmonic_transform.hpp):
 //   surface_height  the free surface (Phi + Phi_s) / g [m], at T;

@@ -13,7 +13,7 @@ at truncations T1 < T0 < T2 with the time step dt0, HALF_DT and QUARTER_DT
 at T0 with dt0/2 and dt0/4 (reference/spectral/regenerate_references.sh
 makes them). At each stored day and for each quantity q (the free surface
 h + hs, the wind as a vector, the relative vorticity) and norm (Williamson
-et al. 1992's l1, l2, linf, validate/metrics/norms.py, normalised by the
+et al. 1992's l1, l2, linf, validate/sphsw_validate/metrics/norms.py, normalised by the
 stored field):
 
 - truncation part: d_T = ||f(T0) - f(T2)||. With the observed order p from
@@ -49,8 +49,8 @@ import netCDF4
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
-from validate.metrics import norms  # noqa: E402  (the project's one implementation of the norms)
+sys.path.insert(0, str(ROOT / "validate"))  # the package sphsw_validate
+from sphsw_validate.metrics import norms  # noqa: E402  (the project's one implementation of the norms)
 
 QUANTITIES = ("h", "wind", "zeta")
 NORMS = ("l1", "l2", "linf")

@@ -51,7 +51,7 @@ reference() {
     --time-steps "$work/${name}_T${T}_dt${half}.nc" "$work/${name}_T${T}_dt${quarter}.nc"
 }
 
-# File names start with the case id, which is how validate/files/reference.py
+# File names start with the case id, which is how validate/sphsw_validate/files/reference.py
 # finds a run's reference; the quick-rerun file of
 # tests/spectral/test_stored_reference.cpp deliberately does not (it is no
 # reference for scoring): semi-implicit leapfrog, as STSWM, at STSWM's T42

@@ -24,7 +24,7 @@ BASE = ["run", "--case", "W2", "--particles", "2562", "--days", "6", "--output-d
 
 
 def bitwise(a, b):
-    p = subprocess.run([sys.executable, "-m", "validate", "bitwise", str(a), str(b), "--ignore-attributes",
+    p = subprocess.run([str(ROOT / "validate" / "sphsw-validate"), "bitwise", str(a), str(b), "--ignore-attributes",
                         "--skip-variable", "diagnostics/wall_seconds"], cwd=ROOT, capture_output=True, text=True)
     return p.returncode, p.stdout[-2000:] + p.stderr
 

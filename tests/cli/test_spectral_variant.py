@@ -19,7 +19,7 @@ def spectral_w2(spectral, out, *extra):
 
 
 def l2_h(path, reference):
-    p = subprocess.run(["/usr/bin/python3", "-m", "validate", "score", str(path), "--reference", str(reference),
+    p = subprocess.run([str(ROOT / "validate" / "sphsw-validate"), "score", str(path), "--reference", str(reference),
                         "--time-days", "1"], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert p.returncode in (0, 1), p.stderr
     return json.loads(p.stdout)["l2_h"]

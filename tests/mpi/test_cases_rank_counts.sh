@@ -12,7 +12,7 @@ sphsw=$1
 mpiexec=$2
 work=${3:-$(mktemp -d)}
 here=$(cd "$(dirname "$0")" && pwd)
-compare=(env PYTHONPATH="$here/../.." /usr/bin/python3 -m validate bitwise --ignore-attributes --skip-variable diagnostics/wall_seconds)
+compare=("$here/../../validate/sphsw-validate" bitwise --ignore-attributes --skip-variable diagnostics/wall_seconds)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mkdir -p "$work"
 status=0

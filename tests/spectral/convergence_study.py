@@ -14,7 +14,7 @@ step and takes T213 from the stored references (--highest DIR holding
 W5_T213.nc and W6_T213.nc); --scheme si-leapfrog runs the
 semi-implicit leapfrog series at the W5_DT / W6_DT steps, T213 included.
 
-Normalised l2 as in W section 4 (validate/metrics/norms.py), area-weighted on the
+Normalised l2 as in W section 4 (validate/sphsw_validate/metrics/norms.py), area-weighted on the
 1-degree grid: l2(h) of the free surface h + hs against the highest
 truncation. --peers names the directory of the STSWM peer fields
 (stswm_case<N>_T<T>_day<D>_1deg.nc), which the repository does not hold.
@@ -29,8 +29,8 @@ import time
 import netCDF4
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-from validate.metrics import norms  # noqa: E402  (the project's one implementation of the norms)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "validate"))
+from sphsw_validate.metrics import norms  # noqa: E402  (the project's one implementation of the norms)
 
 # Time steps per truncation: roughly dt ~ 1/T, small enough that the time
 # error stays below the truncation error (the study measures it at T213).

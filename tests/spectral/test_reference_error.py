@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
-from validate.metrics import norms  # noqa: E402
+sys.path.insert(0, str(ROOT / "validate"))  # the package sphsw_validate
+from sphsw_validate.metrics import norms  # noqa: E402
 
 SCRIPT = ROOT / "reference" / "spectral" / "reference_error.py"
 SPECTRAL = os.environ.get("SPHSW_SPECTRAL", str(ROOT / "build" / "reference" / "spectral" / "sphsw-spectral"))

@@ -37,9 +37,9 @@ import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
-from validate.files import grid  # noqa: E402
-from validate.metrics import norms  # noqa: E402
+sys.path.insert(0, str(ROOT / "validate"))  # the package sphsw_validate
+from sphsw_validate.files import grid  # noqa: E402
+from sphsw_validate.metrics import norms  # noqa: E402
 
 DATA = pathlib.Path(__file__).with_name("stswm")
 SPECTRAL = os.environ.get("SPHSW_SPECTRAL", str(ROOT / "build" / "reference" / "spectral" / "sphsw-spectral"))

@@ -1,8 +1,8 @@
 // Errors of a test's fields against a case's exact solution, measured by
 // the validation layer itself: both are written as field files
-// (docs/user/file_contract.md) and scored with `python3 -m validate score`, so
+// (docs/user/file_contract.md) and scored with `validate/sphsw-validate score`, so
 // the C++ tests use the one implementation of Williamson's norms
-// (validate/metrics/norms.py) and go through the file contract as every run does.
+// (validate/sphsw_validate/metrics/norms.py) and go through the file contract as every run does.
 // Needs the compile definition SPHSW_SOURCE_DIR (the project root).
 #pragma once
 
@@ -74,7 +74,7 @@ inline Scores score_against_exact(const std::vector<double>& h, const std::vecto
   const auto run = (dir / "run.nc").string(), ref = (dir / "exact.nc").string();
   format::write_field_file(run, detail::one_time_file(t, h, u, v));
   format::write_field_file(ref, detail::one_time_file(t, he, ue, ve));
-  const std::string cmd = "cd '" SPHSW_SOURCE_DIR "' && /usr/bin/python3 -m validate score '" + run +
+  const std::string cmd = "cd '" SPHSW_SOURCE_DIR "' && validate/sphsw-validate score '" + run +
                           "' --reference '" + ref + "' --indent 0";
   std::string out;
   FILE* pipe = ::popen(cmd.c_str(), "r");

@@ -20,7 +20,7 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # validate/: the package sphsw_validate
 
 VARIANT = {"name": "alpha=0", "slug": "alpha0", "alpha": 0.0, "days": 1.0,
            "output_days": [1.0], "reference": "analytic"}
@@ -74,7 +74,7 @@ def main():
         if how.startswith("sleep:"):
             time.sleep(float(how.split(":", 1)[1]))
     import numpy as np
-    from validate.tests import synthetic as syn
+    from tests import synthetic as syn
     days = [float(x) for x in a.output_days.split(",")]
     th, _ = syn.lat_lon_mesh()
     shape = (len(days),) + th.shape

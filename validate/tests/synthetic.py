@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import netCDF4
 
-from validate.files import grid
-from validate.constants import DAY, RADIUS
+from sphsw_validate.files import grid
+from sphsw_validate.constants import DAY, RADIUS
 
 
 def writer_cell_area(lat_b, lon_b, radius=RADIUS):

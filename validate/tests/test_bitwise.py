@@ -1,4 +1,4 @@
-"""`python3 -m validate bitwise` (validate/compare/bitwise.py) on small netCDF-4
+"""`python3 -m sphsw_validate bitwise` (validate/sphsw_validate/compare/bitwise.py) on small netCDF-4
 files made here: root variables, a 'particles' group along 'time' and a
 'diagnostics' group along 'step'.
 """
@@ -71,7 +71,7 @@ def flip_bit(group: str, name: str, index):
 
 
 def compare(a, b, *args):
-    p = subprocess.run([sys.executable, "-m", "validate", "bitwise", str(a), str(b), *args],
+    p = subprocess.run([sys.executable, "-m", "sphsw_validate", "bitwise", str(a), str(b), *args],
                        capture_output=True, text=True, timeout=60, cwd=ROOT)
     return p.returncode, p.stdout, p.stderr
 
@@ -194,7 +194,7 @@ def test_bad_input(tmp_path):
 
 def test_compare_files_api(tmp_path):
     """What validate compare calls: the timers are left out by default."""
-    from validate.compare import bitwise
+    from sphsw_validate.compare import bitwise
     a, b = make(tmp_path / "a.nc"), make(tmp_path / "b.nc")
     assert bitwise.compare_files(a, b).equal
     c = bitwise.compare_files(a, b, skip=())

@@ -20,9 +20,9 @@ import pytest
 
 netCDF4 = pytest.importorskip("netCDF4")
 
-from validate.campaign import catalog, plan, run_status  # noqa: E402
-from validate.campaign.planned_run import Run, variant_slug  # noqa: E402
-from validate.metrics import verdict  # noqa: E402
+from sphsw_validate.campaign import catalog, plan, run_status  # noqa: E402
+from sphsw_validate.campaign.planned_run import Run, variant_slug  # noqa: E402
+from sphsw_validate.metrics import verdict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SPHSW = ROOT / "build" / "solver" / "sphsw"
@@ -45,7 +45,7 @@ def smoke(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("campaign")
     tiers = tmp / "tiers.toml"
     tiers.write_text(TINY_TIER)
-    cmd = [sys.executable, "-m", "validate", "campaign", "--tier", "tiny", "--tiers", str(tiers),
+    cmd = [sys.executable, "-m", "sphsw_validate", "campaign", "--tier", "tiny", "--tiers", str(tiers),
            "--cases", "W2,LSB", "--jobs", "1", "--out", str(tmp / "runs"),
            "--report-dir", str(tmp / "reports"), "--campaign-id", "test", "--no-spectral"]
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -179,7 +179,7 @@ def test_catalog_is_the_solvers_reading():
     entries = catalog.load(SPHSW)
     w1, gal = catalog.entry(entries, "w1"), catalog.entry(entries, "GAL")
     assert w1["solver"] == {"eta": 1.0} and w1["physics"]["momentum"] is False
-    # the forcing switch, data for the verdict's note (validate/campaign/run_status.py)
+    # the forcing switch, data for the verdict's note (validate/sphsw_validate/campaign/run_status.py)
     assert {c["id"] for c in entries if c["physics"]["forcing"]} == {"W4"}
     assert [v["days"] for v in gal["variants"]] == [5, 6]
     assert gal["variants"][1]["output_days"] == [4, 5, 6] and gal["variants"][1]["perturbed"] is True
@@ -197,7 +197,7 @@ def test_catalog_is_the_solvers_reading():
 def test_runs_give_no_solver_settings_the_solver_applies_them(tmp_path):
     """The catalog's [solver] table (W1's eta) is applied once, by the solver:
     the campaign's command does not pass it, and the run file records it."""
-    from validate.campaign import execute
+    from sphsw_validate.campaign import execute
     entries = catalog.load(SPHSW)
     runs, _ = plan.plan(entries, {"variants": "first", "ladder": [642], "days": 0.05},
                         tmp_path, ["W1"], False)
@@ -264,7 +264,7 @@ def test_long_runs_checkpoint_and_resume():
     resumes from its checkpoint when the campaign is run again; shorter runs
     and spectral runs do not checkpoint."""
     from types import SimpleNamespace
-    from validate.campaign import execute
+    from sphsw_validate.campaign import execute
     long_run = SimpleNamespace(method="sph", n=40962, days=14.0)
     assert execute.checkpoint_args(long_run) == ["--checkpoint-every", "1.4", "--resume"]
     assert execute.checkpoint_args(SimpleNamespace(method="sph", n=10242, days=15.0)) == []

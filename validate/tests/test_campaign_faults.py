@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from validate.report import folder as report_folder
+from sphsw_validate.report import folder as report_folder
 
 ROOT = Path(__file__).resolve().parents[2]
 FAKE = Path(__file__).resolve().parent / "fake_sphsw.py"
@@ -32,7 +32,7 @@ spectral = []
 
 def campaign(tmp: Path, *args, env=None, wait=True, report=True):
     (tmp / "tiers.toml").write_text(TIER)
-    cmd = [sys.executable, "-m", "validate", "campaign", "--tier", "tiny",
+    cmd = [sys.executable, "-m", "sphsw_validate", "campaign", "--tier", "tiny",
            "--tiers", str(tmp / "tiers.toml"), "--sphsw", str(FAKE), "--no-spectral",
            "--out", str(tmp / "runs"), "--report-dir", str(tmp / "reports"), *args]
     if not report:

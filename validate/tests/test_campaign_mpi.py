@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from validate.campaign import execute
-from validate.campaign.planned_run import Run
-from validate.__main__ import main as validate_main
-from validate.errors import ValidationError
+from sphsw_validate.campaign import execute
+from sphsw_validate.campaign.planned_run import Run
+from sphsw_validate.__main__ import main as validate_main
+from sphsw_validate.errors import ValidationError
 
 OPEN_MPI = "mpirun (Open MPI) 4.1.4\n\nReport bugs to http://www.open-mpi.org/community/help/\n"
 MPICH = "HYDRA build details:\n    Version:                                 4.0.2\n"

@@ -199,7 +199,7 @@ def test_time_dependent_variables_are_deflated_one_chunk_per_time(written):
 def test_validate_reads_new_and_old_time_units_alike(written, tmp_path):
     """Files written before the reference date (units 'seconds since
     0000-01-01 00:00:00', calendar 'none') still read, with the same times."""
-    from validate.files import fields
+    from sphsw_validate.files import fields
     old = tmp_path / "old.nc"
     shutil.copyfile(written["run"], old)
     with netCDF4.Dataset(old, "a") as ds:

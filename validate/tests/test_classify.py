@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validate.compare import classify
-from validate.compare.classify import Tolerance
-from validate.tests import synthetic
+from sphsw_validate.compare import classify
+from sphsw_validate.compare.classify import Tolerance
+from tests import synthetic
 
 ROOT = Path(__file__).resolve().parents[2]
 TOL = Tolerance(1e-6, 1e-12)
@@ -145,8 +145,8 @@ def test_catalog_tolerance_widens_a_case_or_a_resolution():
 
 def test_the_catalog_entries_parse():
     """W5 and W6 widen their N10242 runs (measured in docs/user/compare.md)."""
-    from validate.compare.ruler import read_catalog
-    from validate.locations import ROOT
+    from sphsw_validate.compare.ruler import read_catalog
+    from sphsw_validate.locations import ROOT
     cat = read_catalog(ROOT)
     t = classify.Tolerance()
     assert classify.tolerance_for("W6", "N10242", cat, t).relative > 1e-2
@@ -205,7 +205,7 @@ def run_file(path, h_offset=0.0, start="2026-01-01T00:00:00Z", wall=1.0):
 
 
 def test_same_files_on_run_files(tmp_path):
-    from validate.compare.identical import same_files
+    from sphsw_validate.compare.identical import same_files
     a = run_file(tmp_path / "a.nc")
     b = run_file(tmp_path / "b.nc", start="2026-02-02T00:00:00Z", wall=7.0)  # timers aside
     c = run_file(tmp_path / "c.nc", h_offset=1e-12)
@@ -235,7 +235,7 @@ def metrics_file(path: Path, rows: list[dict], tier="smoke", commit="a" * 40) ->
 
 
 def cli(*args, cwd=ROOT):
-    p = subprocess.run([sys.executable, "-m", "validate", "compare", *map(str, args), "--quiet"],
+    p = subprocess.run([sys.executable, "-m", "sphsw_validate", "compare", *map(str, args), "--quiet"],
                        cwd=cwd, capture_output=True, text=True, timeout=120)
     return p.returncode, p.stdout, p.stderr
 

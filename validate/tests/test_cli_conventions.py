@@ -1,4 +1,4 @@
-"""The command-line conventions of issue 14 for `python3 -m validate` and
+"""The command-line conventions of issue 14 for `python3 -m sphsw_validate` and
 each subcommand: --help exits 0 with the usage on stdout; a usage error
 exits 2 with one line on stderr and nothing on stdout; --version names the
 version (the project's), the commit and where the code comes from. And the
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from validate.campaign import progress
-from validate.version import VERSION
+from sphsw_validate.campaign import progress
+from sphsw_validate.version import VERSION
 
 ROOT = Path(__file__).resolve().parents[2]
 SUBCOMMANDS = ("score", "convergence", "find-reference", "campaign", "report", "compare", "bitwise",
@@ -23,7 +23,7 @@ SUBCOMMANDS = ("score", "convergence", "find-reference", "campaign", "report", "
 
 
 def validate(*args):
-    return subprocess.run([sys.executable, "-m", "validate", *args], cwd=ROOT, capture_output=True,
+    return subprocess.run([sys.executable, "-m", "sphsw_validate", *args], cwd=ROOT, capture_output=True,
                           text=True, timeout=60)
 
 
@@ -31,7 +31,7 @@ def validate(*args):
 def test_help_everywhere(args):
     p = validate(*args, "--help")
     assert p.returncode == 0, p.stderr
-    assert p.stdout.startswith("usage: python3 -m validate"), p.stdout
+    assert p.stdout.startswith("usage: python3 -m sphsw_validate"), p.stdout
 
 
 @pytest.mark.parametrize("args", [
@@ -55,7 +55,7 @@ def test_usage_errors_exit_2_with_one_line(args):
 def test_version_names_version_commit_and_origin():
     p = validate("--version")
     assert p.returncode == 0, p.stderr
-    m = re.fullmatch(r"python3 -m validate (\S+) \(commit ([0-9a-f]{12}(-dirty)?|unknown), source tree\)\n",
+    m = re.fullmatch(r"python3 -m sphsw_validate (\S+) \(commit ([0-9a-f]{12}(-dirty)?|unknown), source tree\)\n",
                      p.stdout)
     assert m, p.stdout
     assert m.group(1) == VERSION

@@ -165,7 +165,7 @@ def repo(tmp_path_factory):
     r = tmp_path_factory.mktemp("repo")
     shutil.copytree(ROOT / "validate", r / "validate",
                     ignore=shutil.ignore_patterns("__pycache__", "tests", "*.pyc"))
-    (r / "validate" / "tiers.toml").write_text(TIERS)
+    (r / "validate" / "sphsw_validate" / "tiers.toml").write_text(TIERS)
     (r / "cases").mkdir()
     (r / "solver").mkdir()
     (r / "CMakeLists.txt").write_text(CMAKE)
@@ -193,9 +193,9 @@ def repo(tmp_path_factory):
 
 
 def compare(repo, *args, env=None):
-    p = subprocess.run([sys.executable, "-m", "validate", "compare", *args, "--quiet",
+    p = subprocess.run([sys.executable, "-m", "sphsw_validate", "compare", *args, "--quiet",
                         "--jobs", "1"], cwd=repo, capture_output=True, text=True, timeout=300,
-                       env={**os.environ, **(env or {})})
+                       env={**os.environ, "PYTHONPATH": str(repo / "validate"), **(env or {})})
     return p.returncode, p.stdout, p.stderr
 
 

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
-from validate.metrics import conservation
-from validate.errors import ValidationError
-from validate.files.fields import Group
-from validate.tests import synthetic as syn
+from sphsw_validate.metrics import conservation
+from sphsw_validate.errors import ValidationError
+from sphsw_validate.files.fields import Group
+from tests import synthetic as syn
 
 # Drifts are formed by one subtraction and one division of O(1) numbers:
 # they are exact to ~1e-16 absolute; 1e-13 absolute leaves room.

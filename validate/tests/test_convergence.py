@@ -2,8 +2,8 @@ import math
 
 import pytest
 
-from validate.metrics import convergence
-from validate.errors import ValidationError
+from sphsw_validate.metrics import convergence
+from sphsw_validate.errors import ValidationError
 
 # Errors made exactly as C dx^p: orders come out to rounding of a few
 # logs (~1e-14); 1e-10 leaves room.

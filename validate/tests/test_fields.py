@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from validate.files import fields
-from validate.errors import ValidationError
-from validate.tests import synthetic as syn
+from sphsw_validate.files import fields
+from sphsw_validate.errors import ValidationError
+from tests import synthetic as syn
 
 
 def test_reads_a_field_file(tmp_path):

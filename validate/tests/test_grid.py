@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 
-from validate.files import grid
-from validate.metrics import norms
-from validate.constants import RADIUS
-from validate.errors import ValidationError
-from validate.tests.synthetic import coords, writer_cell_area
+from sphsw_validate.files import grid
+from sphsw_validate.metrics import norms
+from sphsw_validate.constants import RADIUS
+from sphsw_validate.errors import ValidationError
+from tests.synthetic import coords, writer_cell_area
 
 SPHERE = 4 * np.pi * RADIUS ** 2
 

@@ -1,4 +1,4 @@
-"""`python3 -m validate history`: the figures of campaigns (metrics.json) and
+"""`python3 -m sphsw_validate history`: the figures of campaigns (metrics.json) and
 comparisons (compare.json) kept under folders, against commit. On small
 synthetic files in temporary folders; the commit dates from a throwaway git
 repository.
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import pytest
 
-from validate.__main__ import main
-from validate.history import points
+from sphsw_validate.__main__ import main
+from sphsw_validate.history import points
 
 ROOT = Path(__file__).resolve().parents[2]
 OLD, NEW = "1" * 40, "2" * 40     # commits git does not know: ordered by when measured
@@ -189,7 +189,7 @@ def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path):
 
 
 def test_the_command_line_exits_2_with_one_line(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "validate", "history", str(tmp_path)],
+    p = subprocess.run([sys.executable, "-m", "sphsw_validate", "history", str(tmp_path)],
                        cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and p.stdout == ""
     assert p.stderr.startswith("validate: no campaign metrics.json") and p.stderr.count("\n") == 1

@@ -17,7 +17,7 @@ import ast
 import sys
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parents[1]
+PACKAGE = Path(__file__).resolve().parents[1] / "sphsw_validate"
 # Lowest first; a module of a layer imports only its own layer and those before it.
 LAYERS = ("", "files", "metrics", "report", "campaign", "compare", "history")
 TOP_LEVEL = {"errors", "constants", "locations", "git", "version", "_build_info"}
@@ -43,9 +43,9 @@ def imports(name: str, path: Path, known: dict[str, Path]) -> set[str]:
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.ImportFrom):
             if node.level == 0:
-                if not (node.module or "").startswith("validate"):
+                if not (node.module or "").startswith("sphsw_validate"):
                     continue
-                base = (node.module or "").removeprefix("validate").lstrip(".")
+                base = (node.module or "").removeprefix("sphsw_validate").lstrip(".")
             else:
                 parts = package.split(".") if package else []
                 parts = parts[:len(parts) - (node.level - 1)] if node.level > 1 else parts
@@ -55,7 +55,7 @@ def imports(name: str, path: Path, known: dict[str, Path]) -> set[str]:
                 out.add(sub if sub in known else base)
         elif isinstance(node, ast.Import):
             for alias in node.names:
-                if alias.name == "validate" or alias.name.startswith("validate."):
+                if alias.name == "validate" or alias.name.startswith("sphsw_validate."):
                     out.add(alias.name.removeprefix("validate").lstrip("."))
     out.discard(name)
     return {m for m in out if m in known}

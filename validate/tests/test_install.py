@@ -107,7 +107,7 @@ def test_installed_validate_helps_and_runs_a_campaign_from_any_folder(prefix, el
     assert m["campaign"]["commit"].startswith(head_commit())
     assert [r["status"] for r in m["runs"]] == ["PASS"]
     # runs/ in the current folder, under the installed build's commit (the
-    # metrics hold it relative to the report folder: validate/files/metrics_paths.py)
+    # metrics hold it relative to the report folder: validate/sphsw_validate/files/metrics_paths.py)
     run_file = (metrics.parent / m["runs"][0]["run_file"]).resolve()
     assert run_file.is_file() and run_file.is_relative_to((elsewhere / "runs" / m["campaign"]["commit_key"]).resolve())
     assert (prefix / "share" / "sphsw" / "reference" / "data" / "W5_T213.nc").is_file()
@@ -122,13 +122,16 @@ def test_pyproject_builds_a_wheel_with_the_package_and_command(tmp_path):
     p = subprocess.run([sys.executable, "-c", code], cwd=src, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
     wheel = out / p.stdout.strip().splitlines()[-1]
-    from validate.version import VERSION
+    from sphsw_validate.version import VERSION
     assert wheel.name == f"sphsw_validate-{VERSION}-py3-none-any.whl"
     with zipfile.ZipFile(wheel) as z:
         names = set(z.namelist())
         entry = z.read(f"sphsw_validate-{VERSION}.dist-info/entry_points.txt").decode()
-    assert {"validate/__main__.py", "validate/metrics/score.py", "validate/tiers.toml",
-            "validate/history/command.py", "validate/report/templates/campaign.html.j2",
-            "validate/report/templates/compare.css"} <= names
-    assert not any(n.startswith("validate/tests/") for n in names)
-    assert "sphsw-validate = validate.__main__:console" in entry
+    assert {"sphsw_validate/__main__.py", "sphsw_validate/metrics/score.py",
+            "sphsw_validate/tiers.toml", "sphsw_validate/history/command.py",
+            "sphsw_validate/report/templates/campaign.html.j2",
+            "sphsw_validate/report/templates/compare.css"} <= names
+    # Nothing at the top level named validate: Debian's python3-configobj
+    # installs a module of that name, and the two would shadow each other.
+    assert not any(n.startswith(("validate/", "validate.py", "tests/")) for n in names), sorted(names)[:20]
+    assert "sphsw-validate = sphsw_validate.__main__:console" in entry

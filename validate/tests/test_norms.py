@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 
-from validate.files import grid
-from validate.metrics import norms
-from validate.constants import RADIUS
-from validate.errors import ValidationError
-from validate.tests.synthetic import coords
+from sphsw_validate.files import grid
+from sphsw_validate.metrics import norms
+from sphsw_validate.constants import RADIUS
+from sphsw_validate.errors import ValidationError
+from tests.synthetic import coords
 
 # The hand-computed values below are ratios of sums of exact cell areas
 # over whole hemispheres; they hold to rounding (~1e-15 relative), so

@@ -22,10 +22,10 @@ from urllib.parse import unquote, urlparse
 import numpy as np
 import pytest
 
-from validate.metrics import verdict
-from validate.report import campaign_report, figures
-from validate.tests import synthetic as syn
-from validate.tests.test_campaign_faults import campaign
+from sphsw_validate.metrics import verdict
+from sphsw_validate.report import campaign_report, figures
+from tests import synthetic as syn
+from tests.test_campaign_faults import campaign
 
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "build" / "test-artifacts"
@@ -132,7 +132,7 @@ def test_a_moved_copy_keeps_its_maps_or_says_it_cannot(folder, tmp_path):
     map is missing and why. Exit 0 in both: the report is written."""
     copy = tmp_path / "elsewhere" / "copy"
     shutil.copytree(folder, copy)
-    cmd = [sys.executable, "-m", "validate", "report", str(copy / "metrics.json")]
+    cmd = [sys.executable, "-m", "sphsw_validate", "report", str(copy / "metrics.json")]
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "map of W3 kept from the earlier report" in p.stderr and "not found" in p.stderr
@@ -144,7 +144,7 @@ def test_a_moved_copy_keeps_its_maps_or_says_it_cannot(folder, tmp_path):
     assert "no map of W3:" in p.stderr and "run.nc" in p.stderr
     assert not (copy / "map_W3.png").exists()
     # the original, where the run files are, redraws its maps
-    p = subprocess.run([sys.executable, "-m", "validate", "report",
+    p = subprocess.run([sys.executable, "-m", "sphsw_validate", "report",
                         str(folder / "metrics.json")], cwd=ROOT, capture_output=True,
                        text=True, timeout=300)
     assert p.returncode == 0 and p.stderr == "", p.stderr

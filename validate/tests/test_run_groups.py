@@ -24,10 +24,10 @@ import pytest
 
 netCDF4 = pytest.importorskip("netCDF4")
 
-from validate.metrics import group_verdicts  # noqa: E402
-from validate.campaign import run_groups  # noqa: E402
-from validate.errors import ValidationError  # noqa: E402
-from validate.tests import synthetic as syn  # noqa: E402
+from sphsw_validate.metrics import group_verdicts  # noqa: E402
+from sphsw_validate.campaign import run_groups  # noqa: E402
+from sphsw_validate.errors import ValidationError  # noqa: E402
+from tests import synthetic as syn  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SPHSW = ROOT / "build" / "solver" / "sphsw"
@@ -77,7 +77,7 @@ verdicts = [{ kind = "survived" }]
 def groups(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("groups")
     (tmp / "tiers.toml").write_text(GROUP_TIER)
-    cmd = [sys.executable, "-m", "validate", "campaign", "--tier", "groups", "--tiers",
+    cmd = [sys.executable, "-m", "sphsw_validate", "campaign", "--tier", "groups", "--tiers",
            str(tmp / "tiers.toml"), "--jobs", "1", "--out", str(tmp / "runs"),
            "--report-dir", str(tmp / "reports"), "--campaign-id", "test"]
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
@@ -170,7 +170,7 @@ def test_missing_diagnostics_are_said_not_drawn(groups, tmp_path):
         syn.write(f, days, fields, attrs=attrs, diag=syn.diagnostics(days=0.5))
     for png in new_rep.glob("*.png"):
         png.unlink()
-    p = subprocess.run([sys.executable, "-m", "validate", "report", str(new_rep / "metrics.json")],
+    p = subprocess.run([sys.executable, "-m", "sphsw_validate", "report", str(new_rep / "metrics.json")],
                        cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     md = (new_rep / "index.md").read_text()

@@ -1,4 +1,4 @@
-"""End to end: `python3 -m validate score` on synthetic run and reference files."""
+"""End to end: `python3 -m sphsw_validate score` on synthetic run and reference files."""
 
 import json
 import subprocess
@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validate.files import reference
-from validate.__main__ import main
-from validate.errors import ValidationError
-from validate.tests import synthetic as syn
+from sphsw_validate.files import reference
+from sphsw_validate.__main__ import main
+from sphsw_validate.errors import ValidationError
+from tests import synthetic as syn
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
 DAYS = [0, 1, 2, 3, 4, 5]
@@ -218,14 +218,14 @@ def test_convergence_command(tmp_path, capsys, ref):
 
 def test_real_command_line_from_project_root(tmp_path, ref):
     """The command the README gives, as a separate process."""
-    ok = subprocess.run([sys.executable, "-m", "validate", "score", str(run_file(tmp_path)),
+    ok = subprocess.run([sys.executable, "-m", "sphsw_validate", "score", str(run_file(tmp_path)),
                          "--reference", str(ref)], cwd=PROJECT_ROOT, capture_output=True, text=True)
     assert ok.returncode == 0 and json.loads(ok.stdout)["verdict"] == "PASS"
-    bad = subprocess.run([sys.executable, "-m", "validate", "score", str(tmp_path / "absent.nc")],
+    bad = subprocess.run([sys.executable, "-m", "sphsw_validate", "score", str(tmp_path / "absent.nc")],
                          cwd=PROJECT_ROOT, capture_output=True, text=True)
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.strip().count("\n") == 0 and "no such file" in bad.stderr
-    help_ = subprocess.run([sys.executable, "-m", "validate", "score", "--help"],
+    help_ = subprocess.run([sys.executable, "-m", "sphsw_validate", "score", "--help"],
                            cwd=PROJECT_ROOT, capture_output=True, text=True)
     assert help_.returncode == 0 and "--reference" in help_.stdout
 

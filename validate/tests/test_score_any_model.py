@@ -1,7 +1,7 @@
 """Scoring any model's output (issue 14, item 2): files without cell_area or
 bounds, on Gaussian or other regular grids, with other variable names and
 time units, remapped conservatively to the reference's 1-degree grid
-(validate/files/remap.py)."""
+(validate/sphsw_validate/files/remap.py)."""
 
 from __future__ import annotations
 
@@ -14,9 +14,9 @@ import netCDF4
 import numpy as np
 import pytest
 
-from validate.files import fields, grid, remap
-from validate.__main__ import main
-from validate.tests import synthetic as syn
+from sphsw_validate.files import fields, grid, remap
+from sphsw_validate.__main__ import main
+from tests import synthetic as syn
 
 DAYS = [0.0, 1.0, 2.0]
 

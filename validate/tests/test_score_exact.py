@@ -16,10 +16,10 @@ import netCDF4
 import numpy as np
 import pytest
 
-from validate import locations
-from validate.__main__ import main
-from validate.constants import RADIUS
-from validate.files import fields, grid, solver
+from sphsw_validate import locations
+from sphsw_validate.__main__ import main
+from sphsw_validate.constants import RADIUS
+from sphsw_validate.files import fields, grid, solver
 
 pytestmark = pytest.mark.skipif(not locations.program("sphsw").is_file(),
                                 reason="needs the solver built (bash tests/build.sh)")

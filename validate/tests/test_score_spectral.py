@@ -13,15 +13,15 @@ import netCDF4
 import numpy as np
 import pytest
 
-from validate import locations
-from validate.__main__ import main
-from validate.files import fields, grid, solver, spectral
+from sphsw_validate import locations
+from sphsw_validate.__main__ import main
+from sphsw_validate.files import fields, grid, solver, spectral
 
 SPECTRAL = locations.program("sphsw-spectral")
 pytestmark = pytest.mark.skipif(not (SPECTRAL.is_file() and locations.program("sphsw").is_file()),
                                 reason="needs sphsw and sphsw-spectral built (bash tests/build.sh)")
 
-# The synthesis in numpy (validate/files/spectral.py) and libsharp's (the
+# The synthesis in numpy (validate/sphsw_validate/files/spectral.py) and libsharp's (the
 # file's own 1-degree fields: spin-1 synthesis of the wind) are two routes to
 # the same numbers; they agree to ~5e-15 of each field's largest value. The
 # brief's bound, 1e-12, is far above that and far below any mistake of

@@ -1,4 +1,4 @@
-"""The numpy synthesis of validate/files/spectral.py at high degree: the
+"""The numpy synthesis of validate/sphsw_validate/files/spectral.py at high degree: the
 recurrences stay stable to T400 (the brief: T341 and more). The functions
 it synthesises are orthonormal, so the Gauss quadrature (exact for these
 degrees) of a single harmonic's square is its norm: 1 for m = 0, 2 for
@@ -10,7 +10,7 @@ recurrence and 322k points of the sum is ~1e-13, so 1e-11 is the bound."""
 import numpy as np
 import pytest
 
-from validate.files import spectral
+from sphsw_validate.files import spectral
 
 T = 400
 

@@ -1,8 +1,8 @@
 import numpy as np
 
-from validate.files import fields
-from validate.metrics import stability
-from validate.tests import synthetic as syn
+from sphsw_validate.files import fields
+from sphsw_validate.metrics import stability
+from tests import synthetic as syn
 
 
 def read(tmp_path, name="r.nc", days=(0, 1, 2, 3, 4, 5), fl=None, attrs=None, diag="default"):

@@ -1,4 +1,4 @@
-"""The uncertainty beside each norm (validate/metrics/uncertainty.py): the
+"""The uncertainty beside each norm (validate/sphsw_validate/metrics/uncertainty.py): the
 reference's own error from its group error_estimate, zero for an analytic
 reference, unknown (None, with a note) for a spectral one without it, and
 the at-reference-accuracy flag at twice the combined uncertainty."""
@@ -8,9 +8,9 @@ import json
 import netCDF4
 import numpy as np
 
-from validate.__main__ import main
-from validate.tests import synthetic as syn
-from validate.tests.test_score import DAYS, northern, run_file, w2_like
+from sphsw_validate.__main__ import main
+from tests import synthetic as syn
+from tests.test_score import DAYS, northern, run_file, w2_like
 
 
 def score(capsys, run, ref):

@@ -7,8 +7,8 @@ import netCDF4
 import numpy as np
 import pytest
 
-from validate.metrics import wave_phase
-from validate.__main__ import main
+from sphsw_validate.metrics import wave_phase
+from sphsw_validate.__main__ import main
 
 DAYS = [1.0, 3.0, 7.0, 10.0, 14.0]
 
