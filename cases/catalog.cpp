@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 namespace sphsw {
@@ -24,30 +26,84 @@ namespace fs = std::filesystem;
   throw std::runtime_error("catalog file " + file + ": " + what);
 }
 
-std::string required_string(const toml::table& t, const std::string& key, const std::string& file) {
-  const auto v = t[key].value<std::string>();
-  if (!v) fail(file, "missing or non-string '" + key + "'");
-  return *v;
-}
-
-template <class View>
-double number(const View& n, const std::string& key, const std::string& file) {
-  if (const auto d = n.template value<double>()) return *d; // integers convert too
-  fail(file, "'" + key + "' must be a number");
-}
-
-template <class View>
-std::vector<double> number_array(const View& n, const std::string& key,
-                                 const std::string& file) {
-  const auto* a = n.as_array();
-  if (!a) fail(file, "'" + key + "' must be an array of numbers");
-  std::vector<double> out;
-  for (const auto& e : *a) {
-    const auto d = e.template value<double>();
-    if (!d) fail(file, "'" + key + "' must hold numbers only");
-    out.push_back(*d);
+// A value as a message shows it: its TOML kind and text, as toml++ writes
+// it ("the string '0.05'", "the number nan"), so that a wrong type is
+// plain to see.
+std::string shown(const toml::node& n) {
+  std::ostringstream text;
+  n.visit([&text](const auto& v) {
+    if constexpr (toml::is_value<decltype(v)>) text << v;
+  });
+  switch (n.type()) {
+  case toml::node_type::string: return "the string " + text.str();
+  case toml::node_type::integer: return "the integer " + text.str();
+  case toml::node_type::floating_point: return "the number " + text.str();
+  case toml::node_type::boolean: return "the boolean " + text.str();
+  case toml::node_type::table: return "a table";
+  case toml::node_type::array: return "an array";
+  default: return "the date or time " + text.str();
   }
+}
+
+// Every value is read by its exact TOML type: toml++'s value<T>() and
+// value_or() convert between some types and fall back to a default for
+// others, so that alpha = "0.05" read as nothing ran at alpha 0, and
+// expected_failure = 1 read as no expected failure. 'where' names the table
+// and the key ("[run] days", "variant 'a': alpha").
+
+// A TOML integer or float, finite (TOML has nan and inf, which would reach
+// the run and `sphsw cases --json` as values no JSON reader takes).
+double finite_number(const toml::node* n, const std::string& where, const std::string& file) {
+  if (!n) fail(file, "missing " + where + " (a number)");
+  if (!n->is_integer() && !n->is_floating_point()) fail(file, where + " must be a number, got " + shown(*n));
+  const double d = *n->value<double>();
+  if (!std::isfinite(d)) fail(file, where + " must be a finite number, got " + shown(*n));
+  return d;
+}
+
+std::vector<double> finite_numbers(const toml::node* n, const std::string& where, const std::string& file) {
+  if (!n) fail(file, "missing " + where + " (an array of numbers)");
+  const auto* a = n->as_array();
+  if (!a) fail(file, where + " must be an array of numbers, got " + shown(*n));
+  std::vector<double> out;
+  for (const auto& e : *a) out.push_back(finite_number(&e, where + " (every element)", file));
   return out;
+}
+
+std::string text(const toml::node* n, const std::string& where, const std::string& file) {
+  if (!n) fail(file, "missing " + where + " (a string)");
+  const auto* s = n->as_string();
+  if (!s) fail(file, where + " must be a string, got " + shown(*n));
+  return s->get();
+}
+
+bool flag(const toml::node* n, const std::string& where, const std::string& file) {
+  if (!n) fail(file, "missing " + where + " (true or false)");
+  const auto* b = n->as_boolean();
+  if (!b) fail(file, where + " must be true or false, got " + shown(*n));
+  return b->get();
+}
+
+// A particle count: a TOML integer of at least 642 (the smallest set the
+// solver takes, run_settings.cpp).
+std::size_t particle_count(const toml::node& n, const std::string& where, const std::string& file) {
+  const auto* i = n.as_integer();
+  if (!i || i->get() < 642) fail(file, where + " holds particle counts, whole numbers >= 642; got " + shown(n));
+  return static_cast<std::size_t>(i->get());
+}
+
+// Output days: increasing, each in (0, days]. An output day past the run
+// length was dropped by sphsw run, and a repeated one made a file that
+// validate score refuses.
+void check_output_days(const std::vector<double>& output_days, double days, const std::string& where,
+                       const std::string& file) {
+  for (std::size_t i = 0; i < output_days.size(); ++i) {
+    if (!(output_days[i] > 0 && output_days[i] <= days))
+      fail(file, where + " must lie in (0, days = " + std::to_string(days) + "], got " + std::to_string(output_days[i]));
+    if (i > 0 && !(output_days[i] > output_days[i - 1]))
+      fail(file, where + " must be strictly increasing, got " + std::to_string(output_days[i - 1]) + " then " +
+                     std::to_string(output_days[i]));
+  }
 }
 
 ReferenceKind reference_kind(const std::string& s, const std::string& file) {
@@ -116,21 +172,24 @@ CatalogSpectral spectral_settings(const toml::table& sp, const std::string& wher
                                   const CatalogSpectral& base = {}) {
   CatalogSpectral s = base;
   s.supported = true;
-  if (sp["dissipation"]) {
-    s.dissipation = sp["dissipation"].value_or(std::string("none"));
+  if (const auto* d = sp.get("dissipation")) {
+    s.dissipation = text(d, where + " dissipation", path);
     s.coefficient = 0;
   }
   if (s.dissipation == "diffusion") {
-    if (sp["coefficient"] || base.dissipation != "diffusion")
-      s.coefficient = number(sp["coefficient"], where + ".coefficient", path);
-    if (!(s.coefficient > 0)) fail(path, where + ".coefficient must be positive");
+    if (sp.get("coefficient") || base.dissipation != "diffusion")
+      s.coefficient = finite_number(sp.get("coefficient"), where + " coefficient", path);
+    if (!(s.coefficient > 0)) fail(path, where + " coefficient must be positive");
   } else if (s.dissipation != "none" && s.dissipation != "stswm-hyperdiffusion") {
-    fail(path, where + ".dissipation must be none, stswm-hyperdiffusion or diffusion, got '" + s.dissipation + "'");
+    fail(path, where + " dissipation must be none, stswm-hyperdiffusion or diffusion, got '" + s.dissipation + "'");
+  } else if (const auto* k = sp.get("coefficient")) {
+    fail(path, where + " coefficient applies to dissipation = \"diffusion\" only, got " + shown(*k) +
+                   " with dissipation '" + s.dissipation + "'");
   }
-  if (sp["scheme"]) {
-    s.scheme = sp["scheme"].value_or(std::string());
+  if (const auto* scheme = sp.get("scheme")) {
+    s.scheme = text(scheme, where + " scheme", path);
     if (s.scheme != "si-leapfrog" && s.scheme != "rk4")
-      fail(path, where + ".scheme must be si-leapfrog or rk4, got '" + s.scheme + "'");
+      fail(path, where + " scheme must be si-leapfrog or rk4, got '" + s.scheme + "'");
   }
   return s;
 }
@@ -146,52 +205,44 @@ CatalogEntry load_catalog_file(const std::string& path) {
   }
   CatalogEntry c;
   c.file = path;
-  c.id = required_string(t, "id", path);
-  c.title = required_string(t, "title", path);
-  c.source = required_string(t, "source", path);
+  c.id = text(t.get("id"), "id", path);
+  c.title = text(t.get("title"), "title", path);
+  c.source = text(t.get("source"), "source", path);
 
   const auto* phys = t["physics"].as_table();
   if (!phys) fail(path, "missing [physics]");
-  auto flag = [&](const char* key) {
-    const auto v = (*phys)[key].value<bool>();
-    if (!v) fail(path, std::string("[physics] needs boolean '") + key + "'");
-    return *v;
-  };
-  c.terms.momentum = flag("momentum");
-  c.terms.coriolis = flag("coriolis");
-  c.terms.topography = flag("topography");
-  if (const auto forcing = (*phys)["forcing"]) {
-    // Strictly a boolean (value<bool>() would take 1 for true).
-    if (!forcing.is_boolean()) fail(path, "[physics] 'forcing' must be a boolean");
-    c.terms.forcing = *forcing.value<bool>();
+  c.terms.momentum = flag(phys->get("momentum"), "[physics] momentum", path);
+  c.terms.coriolis = flag(phys->get("coriolis"), "[physics] coriolis", path);
+  c.terms.topography = flag(phys->get("topography"), "[physics] topography", path);
+  if (const auto* forcing = phys->get("forcing")) {
+    if (!forcing->is_boolean()) fail(path, "[physics] 'forcing' must be a boolean, got " + shown(*forcing));
+    c.terms.forcing = forcing->as_boolean()->get();
   }
   if (c.terms.forcing && !c.terms.momentum)
     fail(path, "[physics] forcing = true needs momentum = true (the source terms act on the full equations)");
 
   if (const auto* par = t["parameters"].as_table())
-    for (const auto& [k, v] : *par) {
-      const auto d = v.value<double>();
-      if (!d) fail(path, "parameter '" + std::string(k.str()) + "' must be a number");
-      c.parameters[std::string(k.str())] = *d;
-    }
+    for (const auto& [k, v] : *par)
+      c.parameters[std::string(k.str())] = finite_number(&v, "[parameters] " + std::string(k.str()), path);
 
-  c.days = number(t["run"]["days"], "run.days", path);
-  c.output_days = number_array(t["run"]["output_days"], "run.output_days", path);
-  if (!(c.days > 0)) fail(path, "run.days must be positive");
+  const auto* run = t["run"].as_table();
+  if (!run) fail(path, "missing [run]");
+  c.days = finite_number(run->get("days"), "[run] days", path);
+  if (!(c.days > 0)) fail(path, "[run] days must be positive");
+  c.output_days = finite_numbers(run->get("output_days"), "[run] output_days", path);
+  check_output_days(c.output_days, c.days, "[run] output_days", path);
 
   const auto* ref = t["reference"].as_table();
   if (!ref) fail(path, "missing [reference]");
-  c.reference = reference_kind(required_string(*ref, "kind", path), path);
+  c.reference = reference_kind(text(ref->get("kind"), "[reference] kind", path), path);
   if (c.reference == ReferenceKind::unavailable) {
-    c.unavailable_reason = t["reference"]["reason"].value_or(std::string());
+    if (ref->get("reason")) c.unavailable_reason = text(ref->get("reason"), "[reference] reason", path);
     if (c.unavailable_reason.empty()) fail(path, "an unavailable case needs reference.reason");
   }
 
-  for (double n : number_array(t["resolution"]["ladder"], "resolution.ladder", path)) {
-    if (!(n >= 642) || n != static_cast<double>(static_cast<std::size_t>(n)))
-      fail(path, "resolution.ladder holds particle counts >= 642");
-    c.ladder.push_back(static_cast<std::size_t>(n));
-  }
+  const auto* ladder = t["resolution"]["ladder"].as_array();
+  if (!ladder) fail(path, "missing [resolution] ladder (an array of particle counts)");
+  for (const auto& n : *ladder) c.ladder.push_back(particle_count(n, "[resolution] ladder", path));
   if (c.ladder.empty() || !std::is_sorted(c.ladder.begin(), c.ladder.end()))
     fail(path, "resolution.ladder must be a non-empty increasing list");
 
@@ -199,13 +250,22 @@ CatalogEntry load_catalog_file(const std::string& path) {
     for (const auto& [k, v] : *th) {
       const std::string key(k.str());
       if (key == "expected_failure") {
-        c.thresholds.expected_failure = v.value_or(std::string());
+        // The reason is the mark: a number or a boolean says nothing.
+        c.thresholds.expected_failure = text(&v, "[thresholds] expected_failure (why the case is expected to fail)", path);
+        if (c.thresholds.expected_failure.empty())
+          fail(path, "[thresholds] expected_failure must say why the case is expected to fail, got an empty string");
       } else if (key == "particles") {
-        c.thresholds.particles = static_cast<std::size_t>(v.value_or(0.0));
+        // The campaign applies the limits to runs at exactly this N: a count
+        // off the ladder is never run, and the gate would never close.
+        c.thresholds.particles = particle_count(v, "[thresholds] particles", path);
+        if (std::find(c.ladder.begin(), c.ladder.end(), c.thresholds.particles) == c.ladder.end()) {
+          std::string ladder_text;
+          for (const auto n : c.ladder) ladder_text += (ladder_text.empty() ? "" : ", ") + std::to_string(n);
+          fail(path, "[thresholds] particles = " + std::to_string(c.thresholds.particles) +
+                         " is not on [resolution] ladder (" + ladder_text + "): the thresholds would judge no run");
+        }
       } else {
-        const auto d = v.value<double>();
-        if (!d) fail(path, "threshold '" + key + "' must be a number");
-        c.thresholds.limits[key] = *d;
+        c.thresholds.limits[key] = finite_number(&v, "[thresholds] " + key, path);
       }
     }
   }
@@ -214,22 +274,22 @@ CatalogEntry load_catalog_file(const std::string& path) {
     for (const auto& [k, v] : *sat) {
       const std::string method(k.str());
       if (method != "sph" && method != "spectral") fail(path, "[saturates] keys are sph and spectral, got '" + method + "'");
-      const auto why = v.value<std::string>();
-      if (!why || why->empty()) fail(path, "[saturates] " + method + " must say why, as text");
-      c.saturates[method] = *why;
+      const auto* why = v.as_string();
+      if (!why || why->get().empty()) fail(path, "[saturates] " + method + " must say why, as text");
+      c.saturates[method] = why->get();
     }
   }
 
   if (const auto* so = t["solver"].as_table())
     for (const auto& [k, v] : *so) {
       const std::string key(k.str());
-      if (const auto d = v.value<double>()) c.solver_options[key] = *d;
-      else if (const auto text = v.value<std::string>()) c.solver_options[key] = *text;
-      else fail(path, "solver option '" + key + "' must be a number or a name");
+      if (v.is_integer() || v.is_floating_point()) c.solver_options[key] = finite_number(&v, "[solver] " + key, path);
+      else if (const auto* name = v.as_string()) c.solver_options[key] = name->get();
+      else fail(path, "solver option '" + key + "' must be a number or a name, got " + shown(v));
     }
 
   if (const auto* sp = t["spectral"].as_table()) {
-    c.spectral = spectral_settings(*sp, "spectral", path);
+    c.spectral = spectral_settings(*sp, "[spectral]", path);
     if (!c.terms.momentum) fail(path, "[spectral]: the spectral model solves the full equations, not advection only");
     if (c.terms.forcing) fail(path, "[spectral]: the spectral model has no source terms (forcing = true)");
   }
@@ -239,17 +299,16 @@ CatalogEntry load_catalog_file(const std::string& path) {
       const auto* vt = node.as_table();
       if (!vt) fail(path, "[[variants]] entries must be tables");
       CatalogVariant v;
-      v.name = required_string(*vt, "name", path);
-      if (const auto a = (*vt)["alpha"].value<double>()) v.options.alpha = *a;
-      if (const auto p = (*vt)["perturbed"].value<bool>()) v.options.perturbed = *p;
+      v.name = text(vt->get("name"), "[[variants]] name", path);
+      const std::string where = "[[variants]] '" + v.name + "': ";
+      if (const auto* a = vt->get("alpha")) v.options.alpha = finite_number(a, where + "alpha", path);
+      if (const auto* p = vt->get("perturbed")) v.options.perturbed = flag(p, where + "perturbed", path);
       if (const auto* params = (*vt)["parameters"].as_table()) {
         for (const auto& [k, value] : *params) {
           const std::string key(k.str());
-          const auto d = value.value<double>();
-          if (!d) fail(path, "variant '" + v.name + "': parameter '" + key + "' must be a number");
           if (!c.parameters.count(key))
             fail(path, "variant '" + v.name + "' sets parameter '" + key + "', which [parameters] does not have");
-          v.parameters[key] = *d;
+          v.parameters[key] = finite_number(&value, where + "parameters " + key, path);
         }
       } else if ((*vt)["parameters"]) {
         fail(path, "variant '" + v.name + "': parameters must be a table, e.g. parameters = { u0 = 1.0 }");
@@ -262,11 +321,14 @@ CatalogEntry load_catalog_file(const std::string& path) {
         if (!judged) fail(path, "variant '" + v.name + "': judged must be true or false");
         v.judged = judged->get();
       }
-      v.days = (*vt)["days"].value_or(c.days);
-      v.output_days = (*vt)["output_days"] ? number_array((*vt)["output_days"], "variants.output_days", path)
-                                           : c.output_days;
-      v.reference = (*vt)["reference"] ? reference_kind((*vt)["reference"].value_or(std::string()), path)
-                                       : c.reference;
+      v.days = vt->get("days") ? finite_number(vt->get("days"), where + "days", path) : c.days;
+      if (!(v.days > 0)) fail(path, where + "days must be positive");
+      v.output_days = vt->get("output_days") ? finite_numbers(vt->get("output_days"), where + "output_days", path)
+                                             : c.output_days;
+      // The case's output days past a variant's shorter run are as wrong as its own.
+      check_output_days(v.output_days, v.days, where + "output_days", path);
+      v.reference = vt->get("reference") ? reference_kind(text(vt->get("reference"), where + "reference", path), path)
+                                         : c.reference;
       if ((*vt)["spectral"]) {
         const auto* vs = (*vt)["spectral"].as_table();
         if (!vs) fail(path, "variant '" + v.name + "': spectral must be a table, e.g. spectral = { dissipation = \"none\" }");

@@ -19,6 +19,8 @@ add_library(sphsw_spectral STATIC
   initial_state.cpp
   invariants.cpp
   spectral_model.cpp
+  stability_check.cpp
+  memory_estimate.cpp
   coefficient_output.cpp)
 # The case catalog's headers only (included as "cases/..."): executables link
 # the sphsw_cases objects themselves so that every case's registrar is kept.

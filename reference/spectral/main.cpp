@@ -7,11 +7,14 @@
 // the cases whose catalog entry has a [spectral] table, with the default
 // dissipation that table names.
 #include "solver/file_contract/field_file.hpp"
+#include "solver/file_contract/output_days.hpp"
 #include "solver/file_contract/provenance.hpp"
 #include "solver/file_contract/run_attributes.hpp"
 #include "cases/registry.hpp"
 #include "reference/spectral/coefficient_output.hpp"
+#include "reference/spectral/memory_estimate.hpp"
 #include "reference/spectral/spectral_model.hpp"
+#include "reference/spectral/stability_check.hpp"
 
 #include <CLI/CLI.hpp>
 #include <omp.h>
@@ -20,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <sstream>
 
 namespace {
@@ -49,6 +53,15 @@ std::string format_number(double x) {
   s << x;
   return s.str();
 }
+
+// Exit status of a run that blew up, as sphsw run's (docs/design/solver.md).
+constexpr int exit_unstable = 3;
+
+// Thrown out of the time loop when a state fails the stability check.
+struct ModelUnstable : std::runtime_error {
+  explicit ModelUnstable(ModelInstability x) : std::runtime_error(x.text()), instability(std::move(x)) {}
+  ModelInstability instability;
+};
 
 void append(std::vector<double>& all, const std::vector<double>& one) { all.insert(all.end(), one.begin(), one.end()); }
 
@@ -97,7 +110,15 @@ int run(const RunOptions& o, int argc, char** argv) {
   for (double d : output_days)
     if (!(d > 0 && d <= days + 1e-12))
       throw std::invalid_argument("output day " + format_number(d) + " lies outside (0, " + format_number(days) + "]");
-  std::sort(output_days.begin(), output_days.end());
+  // In order and without repeats (validate score refuses a repeated time),
+  // saying so, as sphsw run and sphsw reference do.
+  if (const std::string note = format::make_output_days_increasing(output_days); !note.empty())
+    std::cerr << "sphsw-spectral: note: " << note << '\n';
+  // The run ends at --days, whose state is always an output, as in sphsw
+  // run: an --output-days list that ends earlier is where the run writes on
+  // its way (before, the model stopped at its last output day and marked
+  // the short file completed).
+  if (output_days.back() < days) output_days.push_back(days);
   format::check_writable(o.out);
 
   ModelConfig config;
@@ -117,6 +138,9 @@ int run(const RunOptions& o, int argc, char** argv) {
   if (config.scheme == TimeScheme::lawson_rk4 && o.asselin > 0)
     throw std::invalid_argument("--asselin applies to the leapfrog scheme only");
 
+  // Up front, before the model allocates: a truncation the machine cannot
+  // hold is refused, not a std::bad_alloc (or the OOM killer) later.
+  check_model_memory(o.truncation, output_days.size(), o.coefficients);
   SpectralModel model(*c, config);
   const double dt = model.config().dt;
   for (double d : output_days) {
@@ -138,89 +162,145 @@ int run(const RunOptions& o, int argc, char** argv) {
     std::fprintf(stderr, "%s T%d grid %zux%zu %s dt %g s, %s %g\n", c->label().c_str(), o.truncation,
                  model.grid().nlon, model.grid().nrings(), scheme.c_str(), dt, config.dissipation.operator_name().c_str(),
                  config.dissipation.coefficient);
-  // A progress line as each tenth of the run is reached (the model steps
-  // are the same however advance_to is split), so that a run outside a
-  // terminal is never silent for long.
+  // A progress line as each tenth of the run is reached, so that a run
+  // outside a terminal is never silent for long. After every step the
+  // stability check (stability_check.hpp); the last state that passed all
+  // of it (at a grid check or an output) is kept.
+  const Truncation truncation(o.truncation);
   const long total_steps = std::lround(output_days.back() * earth::day / dt);
   int next_tenth = 1;
+  ModelState last_good = model.state();
+  long last_good_step = model.steps_taken();
+  auto unstable = [&](ModelInstability x) {
+    x.step = model.steps_taken();
+    x.day = model.time() / earth::day;
+    return ModelUnstable(std::move(x));
+  };
   auto advance = [&](double t) {
     const long target = std::lround(t / dt);
     while (model.steps_taken() < target) {
+      model.step();
+      if (auto x = find_instability(model.state(), truncation)) throw unstable(std::move(*x));
+      const long done = model.steps_taken();
+      if (done % grid_check_every == 0) {
+        if (auto x = find_instability_on_grid(model.dynamics(), model.state())) throw unstable(std::move(*x));
+        last_good = model.state();
+        last_good_step = done;
+      }
       const long tenth = static_cast<long>(std::ceil(next_tenth * static_cast<double>(total_steps) / 10.0));
-      const long stop = std::min(target, std::max(tenth, model.steps_taken() + 1));
-      model.advance_to(static_cast<double>(stop) * dt);
-      if (stop >= tenth) {
-        while (next_tenth <= 10 && std::ceil(next_tenth * static_cast<double>(total_steps) / 10.0) <= stop) ++next_tenth;
+      if (done >= tenth) {
+        while (next_tenth <= 10 && std::ceil(next_tenth * static_cast<double>(total_steps) / 10.0) <= done) ++next_tenth;
         if (!o.quiet) {
           const double wall = provenance.wall_seconds();
-          const double eta = stop > 0 ? wall * static_cast<double>(total_steps - stop) / static_cast<double>(stop) : 0;
+          const double eta = done > 0 ? wall * static_cast<double>(total_steps - done) / static_cast<double>(done) : 0;
           std::fprintf(stderr, "  day %g of %g: %ld steps, %.1f steps/s, ETA %.0f s\n", model.time() / earth::day,
-                       output_days.back(), stop, wall > 0 ? static_cast<double>(stop) / wall : 0.0, eta);
+                       output_days.back(), done, wall > 0 ? static_cast<double>(done) / wall : 0.0, eta);
         }
       }
     }
   };
   std::unique_ptr<CoefficientRecorder> recorder;
   if (o.coefficients) recorder = std::make_unique<CoefficientRecorder>(o.truncation, earth::radius, earth::gravity);
-  for (double d : output_days) {
-    advance(d * earth::day);
-    if (recorder) recorder->record(d * earth::day, model.state(), model.dynamics().surface_geopotential());
-    const SynthesisedFields f = model.synthesise(grid);
-    file.time_seconds.push_back(d * earth::day);
+  auto record = [&](double t, const ModelState& state, const SynthesisedFields& f) {
+    if (recorder) recorder->record(t, state, model.dynamics().surface_geopotential());
+    file.time_seconds.push_back(t);
     append(h.values, f.depth);
     append(u.values, f.east);
     append(v.values, f.north);
     append(zeta.values, f.vorticity);
-    last = model.current_invariants();
-    if (!o.quiet)
-      std::fprintf(stderr, "day %g: mass %.3e energy %.3e enstrophy %.3e (relative drifts), %.1f s\n", d,
-                   (last.mass - start.mass) / start.mass, (last.energy - start.energy) / start.energy,
-                   (last.potential_enstrophy - start.potential_enstrophy) / start.potential_enstrophy,
-                   provenance.wall_seconds());
+  };
+  // The file: the outputs recorded so far, and the attributes of a run to
+  // 'run_days' after 'steps' steps with the invariants 'end'; completed = 1
+  // unless 'incomplete' says why not.
+  auto write = [&](const std::string& path, double run_days, long steps, const Invariants& end,
+                   const std::string& incomplete) {
+    file.variables = {h, u, v, zeta};
+    if (c->terms().topography) {
+      auto hs = format::topography_variable();
+      hs.long_name += " (the case's formula at the cell centre)";
+      hs.values.resize(grid.size());
+      for (std::size_t j = 0; j < grid.nlat(); ++j)
+        for (std::size_t i = 0; i < grid.nlon(); ++i)
+          hs.values[grid.index(j, i)] = c->topography(grid.position(j, i, earth::radius));
+      file.variables.push_back(hs);
+    }
+    auto& a = file.attributes;
+    format::add_identity(a, {c->title(), c->source(), c->id(), c->parameters(), "spectral", "T" + std::to_string(o.truncation)});
+    format::add_run_end(a, run_days, steps);
+    if (!incomplete.empty()) {
+      a.numbers["completed"] = 0;
+      a.text["incomplete"] = incomplete;
+    }
+    if (c->options().variant) a.text["variant"] = *c->options().variant;
+    a.numbers["truncation"] = o.truncation;
+    a.text["truncation_type"] = "triangular";
+    a.text["transform_grid"] = "Gaussian " + std::to_string(model.grid().nlon) + " x " +
+                               std::to_string(model.grid().nrings()) + " (lon x lat)";
+    a.numbers["dt"] = dt;
+    a.text["time_scheme"] = scheme_name(config.scheme);
+    const bool leapfrog = config.scheme == TimeScheme::semi_implicit_leapfrog;
+    if (leapfrog) {
+      a.numbers["time_filter_nu"] = config.filter.nu;
+      a.numbers["time_filter_alpha"] = config.filter.alpha;
+    }
+    std::string dissipation = config.dissipation.operator_name();
+    if (config.dissipation.active())
+      dissipation += std::string(" of vorticity, divergence and free-surface geopotential, ") +
+                     (leapfrog ? "implicit over each leapfrog step" : "integrated exactly (integrating factor)");
+    a.text["dissipation"] = dissipation;
+    a.numbers["dissipation_coefficient"] = config.dissipation.coefficient;
+    if (config.dissipation.active()) a.text["dissipation_coefficient_units"] = config.dissipation.coefficient_units();
+    a.text["spherical_harmonic_library"] = "libsharp 1.0.0";
+    a.text["output_synthesis"] = "exact spectral synthesis at the cell centres (no interpolation)";
+    a.numbers["mass_drift"] = (end.mass - start.mass) / start.mass;
+    a.numbers["energy_drift"] = (end.energy - start.energy) / start.energy;
+    a.numbers["potential_enstrophy_drift"] =
+        (end.potential_enstrophy - start.potential_enstrophy) / start.potential_enstrophy;
+    a.numbers["threads"] = o.threads;
+    provenance.add_to(a);
+    if (recorder) file.add_groups = [&recorder](int ncid) { recorder->add_group(ncid); };
+    format::write_field_file(path, file);
+  };
+  long last_output_step = -1;
+  try {
+    for (double d : output_days) {
+      advance(d * earth::day);
+      const SynthesisedFields f = model.synthesise(grid);
+      if (auto x = find_instability(f, grid)) throw unstable(std::move(*x));
+      record(d * earth::day, model.state(), f);
+      last_output_step = last_good_step = model.steps_taken();
+      if (last_good_step % grid_check_every != 0) last_good = model.state(); // else kept already
+      last = model.current_invariants();
+      if (!o.quiet)
+        std::fprintf(stderr, "day %g: mass %.3e energy %.3e enstrophy %.3e (relative drifts), %.1f s\n", d,
+                     (last.mass - start.mass) / start.mass, (last.energy - start.energy) / start.energy,
+                     (last.potential_enstrophy - start.potential_enstrophy) / start.potential_enstrophy,
+                     provenance.wall_seconds());
+    }
+  } catch (const ModelUnstable& e) {
+    // As sphsw run (docs/design/solver.md, "Exit statuses"): nothing at
+    // --out; OUT.last-good.nc holds the outputs so far and the last state
+    // that passed the check as its last time (completed = 0, the attribute
+    // incomplete saying why); one line; exit 3.
+    const bool recorded = last_good_step == last_output_step;
+    const double good_time = recorded ? file.time_seconds.back() : static_cast<double>(last_good_step) * dt;
+    Invariants good = last;
+    if (!recorded) {
+      record(good_time, last_good, model.synthesise(grid, last_good));
+      good = invariants(model.dynamics(), last_good);
+    }
+    const std::string last_good_path = o.out + ".last-good.nc";
+    write(last_good_path, good_time / earth::day, last_good_step, good,
+          "the run blew up at " + e.instability.text() + "; this is the last state that passed the stability check");
+    std::fprintf(stderr,
+                 "sphsw-spectral: unstable: %s; the last good state (step %ld, day %.6g) is in %s; nothing "
+                 "written to %s\n",
+                 e.instability.text().c_str(), last_good_step, good_time / earth::day, last_good_path.c_str(),
+                 o.out.c_str());
+    return exit_unstable;
   }
-  file.variables = {h, u, v, zeta};
-  if (c->terms().topography) {
-    auto hs = format::topography_variable();
-    hs.long_name += " (the case's formula at the cell centre)";
-    hs.values.resize(grid.size());
-    for (std::size_t j = 0; j < grid.nlat(); ++j)
-      for (std::size_t i = 0; i < grid.nlon(); ++i)
-        hs.values[grid.index(j, i)] = c->topography(grid.position(j, i, earth::radius));
-    file.variables.push_back(hs);
-  }
-
-  auto& a = file.attributes;
-  format::add_identity(a, {c->title(), c->source(), c->id(), c->parameters(), "spectral", "T" + std::to_string(o.truncation)});
-  format::add_run_end(a, output_days.back(), model.steps_taken()); // the model integrates to its last output day
-  if (c->options().variant) a.text["variant"] = *c->options().variant;
-  a.numbers["truncation"] = o.truncation;
-  a.text["truncation_type"] = "triangular";
-  a.text["transform_grid"] = "Gaussian " + std::to_string(model.grid().nlon) + " x " +
-                             std::to_string(model.grid().nrings()) + " (lon x lat)";
-  a.numbers["dt"] = dt;
-  a.text["time_scheme"] = scheme_name(config.scheme);
-  const bool leapfrog = config.scheme == TimeScheme::semi_implicit_leapfrog;
-  if (leapfrog) {
-    a.numbers["time_filter_nu"] = config.filter.nu;
-    a.numbers["time_filter_alpha"] = config.filter.alpha;
-  }
-  std::string dissipation = config.dissipation.operator_name();
-  if (config.dissipation.active())
-    dissipation += std::string(" of vorticity, divergence and free-surface geopotential, ") +
-                   (leapfrog ? "implicit over each leapfrog step" : "integrated exactly (integrating factor)");
-  a.text["dissipation"] = dissipation;
-  a.numbers["dissipation_coefficient"] = config.dissipation.coefficient;
-  if (config.dissipation.active()) a.text["dissipation_coefficient_units"] = config.dissipation.coefficient_units();
-  a.text["spherical_harmonic_library"] = "libsharp 1.0.0";
-  a.text["output_synthesis"] = "exact spectral synthesis at the cell centres (no interpolation)";
-  a.numbers["mass_drift"] = (last.mass - start.mass) / start.mass;
-  a.numbers["energy_drift"] = (last.energy - start.energy) / start.energy;
-  a.numbers["potential_enstrophy_drift"] =
-      (last.potential_enstrophy - start.potential_enstrophy) / start.potential_enstrophy;
-  a.numbers["threads"] = o.threads;
-  provenance.add_to(a);
-  if (recorder) file.add_groups = [&recorder](int ncid) { recorder->add_group(ncid); };
-  format::write_field_file(o.out, file);
+  // The model integrates to --days, its last output day.
+  write(o.out, output_days.back(), model.steps_taken(), last, "");
   if (!o.quiet) std::fprintf(stderr, "wrote %s (%.1f s)\n", o.out.c_str(), provenance.wall_seconds());
   return 0;
 }
@@ -256,6 +336,11 @@ int main(int argc, char** argv) {
   r->add_flag("--coefficients", o.coefficients,
               "also store the spectral coefficients of each output state (group coefficients: free surface, "
               "vorticity, Cartesian wind), so that validate synthesises the reference at any model's points");
+  r->footer("Exit status: 0 done (the file is at --out); 2 bad input (one line on stderr, nothing written: an "
+            "option out of range, an output day off the run, a truncation needing more memory than the machine "
+            "has), a failed write or running out of memory; 3 unstable: a step's state failed the stability "
+            "check (a non-finite coefficient, or a non-finite value or depth <= 0 at an output); the last good "
+            "state is in OUT.last-good.nc and nothing is written to --out.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -271,6 +356,15 @@ int main(int argc, char** argv) {
   }
   try {
     return run(o, argc, argv);
+  } catch (const std::bad_alloc&) {
+    // The up-front estimate (memory_estimate.hpp) let the run start, yet an
+    // allocation failed (other processes took the memory meanwhile, or the
+    // estimate is short): one line that says so, not a bare std::bad_alloc.
+    std::cerr << "sphsw-spectral: error: out of memory at truncation T" << o.truncation
+              << " (std::bad_alloc); the up-front estimate was "
+              << format_number(estimated_model_bytes(o.truncation, o.output_days.size() + 1, o.coefficients) / 1e9)
+              << " GB; try a smaller --truncation, or free memory\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "sphsw-spectral: error: " << e.what() << '\n';
     return 2;

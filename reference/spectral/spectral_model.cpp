@@ -69,14 +69,13 @@ void SpectralModel::advance_to(double t) {
   for (long k = 0; k < n; ++k) stepper_->step();
 }
 
-SynthesisedFields SpectralModel::synthesise(const format::LatLonGrid& grid) const {
+SynthesisedFields SpectralModel::synthesise(const format::LatLonGrid& grid, const ModelState& s) const {
   if (output_grid_ != &grid || !output_transform_) {
     output_transform_ = std::make_unique<HarmonicTransform>(transform_->truncation(), RingGrid::cell_centres(grid),
                                                             earth::radius);
     output_grid_ = &grid;
   }
   const HarmonicTransform& out = *output_transform_;
-  const ModelState& s = state();
   SynthesisedFields f;
   Coefficients surface = s.geopotential;
   const Coefficients& Ps = dynamics_->surface_geopotential();

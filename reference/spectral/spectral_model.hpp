@@ -67,6 +67,8 @@ public:
 
   // Steps to time t [s]; t must be a whole number of steps from now.
   void advance_to(double t);
+  // One step of dt.
+  void step() { stepper_->step(); }
 
   Invariants current_invariants() const { return invariants(*dynamics_, state()); }
 
@@ -75,7 +77,10 @@ public:
   // point, h = (Phi + Phi_s)_T / g - hs(X): the free surface is what the
   // model carries smoothly, and this depth lines up with a model that
   // samples hs exactly (the truncated cone itself rings near its rim).
-  SynthesisedFields synthesise(const format::LatLonGrid& grid) const;
+  SynthesisedFields synthesise(const format::LatLonGrid& grid) const { return synthesise(grid, state()); }
+  // The same of another state of this model (the last one that passed the
+  // stability check, after a blow-up).
+  SynthesisedFields synthesise(const format::LatLonGrid& grid, const ModelState& s) const;
 
 private:
   const Case& case_;

@@ -4,6 +4,7 @@
 #include "solver/cli/commands.hpp"
 
 #include "cases/catalog.hpp"
+#include "solver/file_contract/json_text.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -20,32 +21,8 @@ struct CasesOptions {
   std::string directory;
 };
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const unsigned char c : s) {
-    switch (c) {
-    case '"': out += "\\\""; break;
-    case '\\': out += "\\\\"; break;
-    case '\n': out += "\\n"; break;
-    case '\t': out += "\\t"; break;
-    default:
-      if (c < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", c);
-        out += buf;
-      } else {
-        out += static_cast<char>(c);
-      }
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+using format::json_number;
+using format::json_string;
 
 template <class T, class F>
 std::string json_array(const std::vector<T>& items, F&& each) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <new>
 
 int main(int argc, char** argv) {
   // Started without mpirun (a singleton), Open MPI 4 forks a helper daemon
@@ -57,6 +58,13 @@ int main(int argc, char** argv) {
       // One line, as for every other error; --help has the details. Exit 2
       // for bad usage (README), not CLI11's own codes (104, 106, 109, ...).
       report(std::string("sphsw: error: ") + e.what() + " (see --help)");
+      status = 2;
+    } catch (const std::bad_alloc&) {
+      // Past the up-front estimate (solver/run/memory_estimate.hpp): one
+      // line that says what happened, not a bare std::bad_alloc.
+      std::cerr << "sphsw: error: out of memory (std::bad_alloc)" << (rank ? " on rank " + std::to_string(rank) : "")
+                << "; try fewer --particles, fewer ranks per machine, or free memory\n";
+      if (sphsw::cli::in_collective_phase()) MPI_Abort(MPI_COMM_WORLD, 2);
       status = 2;
     } catch (const std::exception& e) {
       if (sphsw::cli::in_collective_phase()) {

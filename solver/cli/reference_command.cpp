@@ -7,6 +7,7 @@
 
 #include "solver/file_contract/cell_list_file.hpp"
 #include "solver/file_contract/field_file.hpp"
+#include "solver/file_contract/output_days.hpp"
 #include "solver/file_contract/provenance.hpp"
 #include "solver/file_contract/run_attributes.hpp"
 #include "cases/registry.hpp"
@@ -28,6 +29,13 @@ struct ReferenceOptions {
   std::string variant;
 };
 
+// The days in order and without repeats (a repeated time made a file that
+// validate score refuses), saying so on stderr when they were not.
+void note_increasing(std::vector<double>& days) {
+  if (const std::string note = format::make_output_days_increasing(days); !note.empty())
+    std::cerr << "sphsw: note: " << note << "\n";
+}
+
 double radians(double deg) { return deg * 3.14159265358979323846 / 180.0; }
 
 // The case's exact h, u, v, zeta at the output days and hs, at the points of
@@ -47,7 +55,7 @@ int write_at_points(const Case& c, const ReferenceOptions& o, const format::Prov
     days = o.output_days.empty() ? c.default_output_days() : parse_number_list(o.output_days, "--output-days");
     for (double d : days)
       if (!(d >= 0)) throw std::invalid_argument("--output-days must be >= 0");
-    std::sort(days.begin(), days.end());
+    note_increasing(days);
   }
   format::check_writable(o.out);
 
@@ -95,7 +103,7 @@ int write_at_points(const Case& c, const ReferenceOptions& o, const format::Prov
                                               : "sphsw topography at given points: ") + c.title(),
                             c.source(), c.id(), c.parameters(), exact ? "analytic" : "topography", "exact"});
   at.text["dissipation"] = "none";
-  at.text["points"] = o.points;
+  at.text["points"] = format::portable_path(o.points); // no absolute path of the machine, as command_line
   if (c.options().variant) at.text["variant"] = *c.options().variant;
   provenance.add_to(at);
   format::write_cell_list_file(o.out, file);
@@ -116,7 +124,7 @@ int write_reference(const ReferenceOptions& o, int argc, const char* const* argv
                                                    : parse_number_list(o.output_days, "--output-days");
   for (double d : days)
     if (!(d >= 0)) throw std::invalid_argument("--output-days must be >= 0");
-  std::sort(days.begin(), days.end());
+  note_increasing(days);
   format::check_writable(o.out);
 
   format::FieldFile file;

@@ -8,6 +8,7 @@
 
 #include "cases/registry.hpp"
 #include "solver/file_contract/field_file.hpp"
+#include "solver/file_contract/output_days.hpp"
 #include "solver/file_contract/provenance.hpp"
 #include "solver/file_contract/run_attributes.hpp"
 #include "solver/base/instruction_set.hpp"
@@ -62,9 +63,12 @@ void check(ResolvedRun& run, const RunRequest& r, int rank) {
     if (!(d > run.start_day && d <= days * (1 + 1e-12)))
       throw std::invalid_argument(run.restart ? "--output-days must lie in (restart day, --days]"
                                               : "--output-days must lie in (0, --days]");
+  // The list as given, in order and without repeats, saying so (as sphsw
+  // reference and sphsw-spectral do); then the run's end, always an output.
+  if (const std::string note = format::make_output_days_increasing(output_days); !note.empty() && rank == 0)
+    std::fprintf(stderr, "sphsw: note: %s\n", note.c_str());
   if (std::find(output_days.begin(), output_days.end(), days) == output_days.end()) output_days.push_back(days);
   std::sort(output_days.begin(), output_days.end());
-  output_days.erase(std::unique(output_days.begin(), output_days.end()), output_days.end());
   // Ranks on this machine share its memory.
   MPI_Comm here;
   MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &here);
@@ -336,6 +340,9 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
     execute(run, sim, recorder, talk, r.restart, out, checkpoint);
   } catch (const RunUnstable& e) {
     return report_blow_up(e, run, sim, recorder, out, r, provenance, talk);
+  } catch (const TooManySteps&) {
+    in_collective_phase() = false; // every rank refuses alike: no rank waits in a collective
+    throw;                         // bad input: exit 2 (main)
   }
 
   format::Attributes a = record(run, sim, out, r.restart);

@@ -1,5 +1,7 @@
 #include "solver/file_contract/provenance.hpp"
 
+#include "solver/file_contract/shell_quote.hpp"
+
 #include "build_info.hpp" // generated at build time by solver/file_contract/build_info.cmake
 
 #include <mpi.h>
@@ -8,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <unistd.h>
+#include <vector>
 
 namespace sphsw::format {
 
@@ -53,10 +56,11 @@ std::string version_text(const std::string& program) {
 
 Provenance::Provenance(int argc, const char* const* argv, int ranks)
     : start_(std::chrono::steady_clock::now()), start_utc_(utc_now()), ranks_(ranks) {
-  for (int i = 0; i < argc; ++i) {
-    if (i) command_line_ += ' ';
-    command_line_ += portable_argument(argv[i]);
-  }
+  // Quoted for a POSIX shell (shell_quote.hpp): pasted, the line runs the
+  // same command with the same words.
+  std::vector<std::string> words;
+  for (int i = 0; i < argc; ++i) words.push_back(portable_argument(argv[i]));
+  command_line_ = shell_join(words);
 }
 
 double Provenance::wall_seconds() const {

@@ -1,8 +1,8 @@
 #include "solver/run/memory_estimate.hpp"
 
+#include "solver/file_contract/available_memory.hpp"
+
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -15,21 +15,9 @@ double estimated_bytes_per_rank(std::size_t particles, std::size_t output_times)
   return base + per_particle * n + per_output * static_cast<double>(output_times);
 }
 
-double available_memory_bytes() {
-  std::ifstream in("/proc/meminfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("MemAvailable:", 0) != 0) continue;
-    std::istringstream s(line.substr(13));
-    double kib = 0;
-    if (s >> kib) return kib * 1024.0;
-  }
-  return 0;
-}
-
 void check_memory(std::size_t particles, std::size_t output_times, int ranks_here) {
   const double need = estimated_bytes_per_rank(particles, output_times) * ranks_here;
-  const double have = available_memory_bytes();
+  const double have = format::available_memory_bytes();
   if (have <= 0 || need <= have) return; // unknown: let the run try
   char line[256];
   std::snprintf(line, sizeof line,

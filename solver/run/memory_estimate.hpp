@@ -20,9 +20,6 @@ namespace sphsw {
 // grid.
 double estimated_bytes_per_rank(std::size_t particles, std::size_t output_times);
 
-// MemAvailable of /proc/meminfo in bytes; 0 where it cannot be read.
-double available_memory_bytes();
-
 // Throws std::invalid_argument naming --particles when 'ranks_here' ranks
 // of N particles would need more than this machine's available memory.
 void check_memory(std::size_t particles, std::size_t output_times, int ranks_here);

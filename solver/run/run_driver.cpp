@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace sphsw {
@@ -48,6 +49,17 @@ RunSummary drive(Simulation& sim, RunRecorder& recorder, const RunSchedule& sche
   };
   long local_steps = 0;
   const double resumed_at = sim.time();
+  if (const double dt = sim.stable_time_step(); dt > 0 && !schedule.output_times.empty()) {
+    const double span = schedule.output_times.back() - sim.time();
+    if (span / dt > max_estimated_steps) {
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "--cfl %g gives a first time step of %.3g s: about %.3g steps to day %g, more than the limit "
+                    "of %.0e steps a run may take (the step is --cfl x H / (sqrt(g h) + |u|))",
+                    sim.settings().cfl, dt, span / dt, schedule.output_times.back() / 86400.0, max_estimated_steps);
+      throw TooManySteps(line);
+    }
+  }
   for (const double t_out : schedule.output_times) {
     // A checkpoint at an output time is taken after that output's record.
     if (schedule.resumed && t_out <= resumed_at) continue;

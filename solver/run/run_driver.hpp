@@ -45,6 +45,23 @@ struct RunUnstable : std::runtime_error {
   std::size_t last_good_diagnostics = 0; // diagnostics rows up to it
 };
 
+// The most steps a run may be estimated to take (its span over its first
+// CFL step). Every run the option table admits at the default --cfl 0.4
+// takes fewer: the largest, 1e9 particles at eta 0.8 for 1e4 days of GAL
+// (H = 0.8 x 714 m, signal speed about 400 m/s, first step about 0.57 s),
+// about 1.5e9. A run
+// beyond it is a step too small to finish (--cfl 1e-300 ran for ever
+// without output, its step lost below the time's round-off) and is refused
+// before the first step; below it each step is at least 1e-10 of the run's
+// span, far above the round-off of the time it is added to.
+inline constexpr double max_estimated_steps = 1e10;
+
+// Thrown by drive() before the first step when the run would take more
+// than max_estimated_steps. Every rank throws it (the step is global).
+struct TooManySteps : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
 // progress(simulated seconds, steps so far, wall seconds, output reached?)
 using ProgressCallback = std::function<void(double, long, double, bool)>;
 // checkpoint(state): the recorder holds the outputs and diagnostics up to

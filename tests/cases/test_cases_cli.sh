@@ -31,4 +31,24 @@ assert cases["W2"]["ladder"] == [2562, 10242, 40962]
 if "$sphsw" cases --catalog /nonexistent 2>/tmp/sphsw_cases_err.$$; then fail "no error for a missing catalog"; fi
 [ "$(wc -l </tmp/sphsw_cases_err.$$)" -eq 1 ] || fail "error is not one line"
 rm -f /tmp/sphsw_cases_err.$$
+# Issue 37, defect 4: a wrong-typed catalog value is refused by every command
+# that reads the catalog, with exit 2 and one line naming the file, the table
+# and the key (before, W2's alpha = "0.05" ran at alpha 0).
+bad=$(mktemp -d)
+trap 'rm -rf "$bad"' EXIT
+cp "$(dirname "$0")/../../cases/"*.toml "$bad/"
+sed -i 's/^alpha = 0.05$/alpha = "0.05"/' "$bad/w2.toml"
+grep -q '^alpha = "0.05"$' "$bad/w2.toml" || fail "the probe did not change w2.toml"
+expect_refusal() {
+  local status=0
+  "$@" >/dev/null 2>"$bad/err" || status=$?
+  [ "$status" -eq 2 ] || fail "exit $status, not 2, for: $* ($(cat "$bad/err"))"
+  [ "$(wc -l <"$bad/err")" -eq 1 ] || fail "not one line: $(cat "$bad/err")"
+  grep -qF "catalog file $bad/w2.toml: [[variants]] 'alpha=0.05': alpha must be a number, got the string '0.05'" \
+    "$bad/err" || fail "message: $(cat "$bad/err")"
+}
+expect_refusal "$sphsw" cases --catalog "$bad"
+expect_refusal "$sphsw" cases --json --catalog "$bad"
+expect_refusal env SPHSW_CATALOG_DIR="$bad" "$sphsw" run --case W2 --particles 642 --days 0.01 -q --out "$bad/run.nc"
+[ ! -e "$bad/run.nc" ] || fail "a run file was written from a bad catalog"
 echo "cases CLI: ok"

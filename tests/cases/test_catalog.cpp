@@ -179,6 +179,89 @@ TEST(Catalog, BadFilesFailWithTheFileAndTheKey) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 37, defect 4: a value of the wrong TOML type, or NaN or inf, is
+// refused with the file, the table and the key, not dropped or misread
+// (alpha = "0.05" ran at alpha 0; expected_failure = 1 marked nothing; a
+// NaN output day vanished; nan reached `sphsw cases --json` as invalid
+// JSON), and [thresholds] particles must be on the ladder (else the
+// campaign judges no run).
+TEST(Catalog, WrongTypesAndNonFiniteValuesAreRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / "sphsw_catalog_types_test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "typed.toml").string();
+  // A valid entry, each probe replacing one line of it.
+  const std::string good = "id = \"X\"\ntitle = \"t\"\nsource = \"s\"\n"
+                           "[physics]\nmomentum = true\ncoriolis = true\ntopography = false\n"
+                           "[parameters]\nu0 = 1.0\n"
+                           "[[variants]]\nname = \"a\"\nalpha = 0.05\n"
+                           "[run]\ndays = 5\noutput_days = [1, 5]\n"
+                           "[reference]\nkind = \"analytic\"\n"
+                           "[resolution]\nladder = [642, 2562]\n"
+                           "[spectral]\ndissipation = \"diffusion\"\ncoefficient = 1.0e5\n"
+                           "[solver]\neta = 1.0\n"
+                           "[thresholds]\nparticles = 2562\nl2_h = 1e-3\nexpected_failure = \"why\"\n";
+  auto replaced = [&](const std::string& line, const std::string& by) {
+    const auto at = good.find(line + "\n");
+    EXPECT_NE(at, std::string::npos) << line;
+    return good.substr(0, at) + by + "\n" + good.substr(at + line.size() + 1);
+  };
+  std::ofstream(path) << good;
+  const auto entry = load_catalog_file(path);
+  ASSERT_EQ(entry.variants.size(), 1u);
+  EXPECT_EQ(entry.variants[0].options.alpha, 0.05);
+  EXPECT_EQ(entry.thresholds.particles, 2562u);
+  EXPECT_EQ(entry.thresholds.expected_failure, "why");
+  struct Probe {
+    std::string line, by, message; // the message names the table and the key
+  };
+  const std::vector<Probe> probes = {
+      {"alpha = 0.05", "alpha = \"0.05\"", "[[variants]] 'a': alpha must be a number, got the string '0.05'"},
+      {"alpha = 0.05", "alpha = nan", "[[variants]] 'a': alpha must be a finite number, got the number nan"},
+      {"alpha = 0.05", "perturbed = 1", "[[variants]] 'a': perturbed must be true or false, got the integer 1"},
+      {"alpha = 0.05", "days = \"3\"", "[[variants]] 'a': days must be a number"},
+      {"alpha = 0.05", "reference = 1", "[[variants]] 'a': reference must be a string"},
+      {"alpha = 0.05", "parameters = { u0 = inf }", "[[variants]] 'a': parameters u0 must be a finite number"},
+      {"alpha = 0.05", "output_days = [1, nan]", "[[variants]] 'a': output_days (every element) must be a finite number"},
+      {"u0 = 1.0", "u0 = -inf", "[parameters] u0 must be a finite number, got the number -inf"},
+      {"u0 = 1.0", "u0 = \"1.0\"", "[parameters] u0 must be a number, got the string"},
+      {"days = 5", "days = inf", "[run] days must be a finite number"},
+      {"output_days = [1, 5]", "output_days = [1, nan, 5]", "[run] output_days (every element) must be a finite number"},
+      {"output_days = [1, 5]", "output_days = [1, \"5\"]", "[run] output_days (every element) must be a number"},
+      {"output_days = [1, 5]", "output_days = [1, 7]", "[run] output_days must lie in (0, days"},
+      {"output_days = [1, 5]", "output_days = [5, 1]", "[run] output_days must be strictly increasing"},
+      {"output_days = [1, 5]", "output_days = [1, 1, 5]", "[run] output_days must be strictly increasing"},
+      {"momentum = true", "momentum = 1", "[physics] momentum must be true or false, got the integer 1"},
+      {"kind = \"analytic\"", "kind = 1", "[reference] kind must be a string"},
+      {"ladder = [642, 2562]", "ladder = [642, 2562.5]", "[resolution] ladder holds particle counts"},
+      {"ladder = [642, 2562]", "ladder = [642, nan]", "[resolution] ladder holds particle counts"},
+      {"coefficient = 1.0e5", "coefficient = nan", "[spectral] coefficient must be a finite number"},
+      {"dissipation = \"diffusion\"", "dissipation = 2", "[spectral] dissipation must be a string"},
+      {"eta = 1.0", "eta = nan", "[solver] eta must be a finite number"},
+      {"particles = 2562", "particles = 10242", "[thresholds] particles = 10242 is not on [resolution] ladder (642, 2562)"},
+      {"particles = 2562", "particles = \"2562\"", "[thresholds] particles holds particle counts"},
+      {"particles = 2562", "particles = 2562.0", "[thresholds] particles holds particle counts"},
+      {"l2_h = 1e-3", "l2_h = nan", "[thresholds] l2_h must be a finite number"},
+      {"l2_h = 1e-3", "l2_h = \"1e-3\"", "[thresholds] l2_h must be a number"},
+      {"expected_failure = \"why\"", "expected_failure = 1", "[thresholds] expected_failure (why the case is expected to fail) must be a string, got the integer 1"},
+      {"expected_failure = \"why\"", "expected_failure = true", "[thresholds] expected_failure (why the case is expected to fail) must be a string"},
+      {"expected_failure = \"why\"", "expected_failure = \"\"", "[thresholds] expected_failure must say why"},
+  };
+  for (const auto& p : probes) {
+    SCOPED_TRACE(p.by);
+    std::ofstream(path) << replaced(p.line, p.by);
+    try {
+      load_catalog_file(path);
+      ADD_FAILURE() << "no error for " << p.by;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("catalog file " + path + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(p.message), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // The spectral model's settings per case and variant (issue 32): W5 and W6
 // run the Lawson RK4 (the leapfrog's time error made their ladders flat),
 // GAL's unperturbed jet runs inviscid (its reference is the inviscid steady

@@ -59,6 +59,15 @@ RUN_ROWS += [(f"run --output-days {v}", [f"--output-days={v}"], 2, m) for v, m i
 RUN_ROWS += [("run --particles 1e9 (memory)", ["--particles=1000000000"], 2,
               r"--particles 1000000000 needs about [0-9.]+ GB of memory.*more than the [0-9.]+ GB available")]
 
+# Issue 37, defect 13: a step so small that the run cannot finish (--cfl
+# 1e-300 ran for ever without output) is refused before the first step: an
+# estimated step count above the limit of 1e10 (solver/run/run_driver.hpp).
+# At 642 particles and --cfl 1e-12 the first step is a few 1e-9 s, some 1e12
+# steps to day 0.05; a small --cfl whose run can finish is not refused (the
+# control below: test_small_cfl_still_runs).
+STEPS = r"--cfl {} gives a first time step of \S+ s: about \S+ steps to day 0.05, more than the limit of 1e\+10 steps"
+RUN_ROWS += [(f"run --cfl {v} (steps)", [f"--cfl={v}"], 2, STEPS.format(v)) for v in ["1e-300", "1e-12"]]
+
 # sphsw-spectral: its own checks exit 2; CLI11's (--truncation, --threads
 # ranges and every wrong type) exit with CLI11's code, non-zero (None here).
 SPECTRAL_ROWS = [(f"spectral --{o} {v}", [f"--{o}={v}"], 2, f"--{o} must be a finite number")
@@ -274,3 +283,39 @@ def test_good_input_still_runs(sphsw, good_run, tmp_path):
     restart = tmp_path / "restarted.nc"
     assert subprocess.run([sphsw, "run", "--restart", str(good_run), "--days", "0.1", "-q", "--out", str(restart)],
                           timeout=120).returncode == 0
+
+
+def test_small_cfl_still_runs(sphsw, tmp_path):
+    """The control of the step limit: a small --cfl whose steps can finish runs (0.01 days at --cfl 0.001,
+    about 200 steps at 642 particles)."""
+    out = tmp_path / "small_cfl.nc"
+    p = subprocess.run([sphsw, "run", "--case", "W2", "--particles", "642", "--days", "0.01", "--cfl", "0.001", "-q",
+                        "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert netCDF4.Dataset(out).getncattr("completed") == 1
+
+
+def address_space_limit(gigabytes):
+    """A preexec_fn: the child's address space (ulimit -v) limited."""
+    import resource
+    limit = int(gigabytes * 1e9)
+    return lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+
+def test_spectral_truncation_beyond_memory(spectral, good_run, tmp_path):
+    """Issue 37, defect 13: a truncation the process cannot hold is refused up front with the estimate (about
+    4 GB at T2000: reference/spectral/memory_estimate.hpp), exit 2, one line, instead of a bare std::bad_alloc.
+    The address-space limit of 1.5 GB stands in for a small machine; T10 runs under the same limit (the control)."""
+    out = tmp_path / "out.nc"
+    shutil.copy(good_run, out)
+    before = out.read_bytes()
+    files = sorted(q.name for q in tmp_path.iterdir())
+    base = [a for a in SPECTRAL if a not in ("--truncation", "10")]  # SPECTRAL's own truncation replaced
+    cmd = [spectral] + base + ["-T", "2000", "--out", str(out)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, preexec_fn=address_space_limit(1.5))
+    assert_refused(p, 2, r"--truncation 2000 needs about [0-9.]+ GB of memory .*more than the [0-9.]+ GB available",
+                   out, before, files, tmp_path)
+    small = tmp_path / "small.nc"
+    p = subprocess.run([spectral] + SPECTRAL + ["--out", str(small)], capture_output=True, text=True,
+                       timeout=120, preexec_fn=address_space_limit(1.5))
+    assert p.returncode == 0, p.stderr
