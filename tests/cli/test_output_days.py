@@ -28,7 +28,7 @@ def days_of(path):
 
 def scored(path, *args):
     """validate score's exit status: 0 or 1 is a verdict; 2 a file it refuses."""
-    p = subprocess.run([sys.executable, "-m", "validate", "score", str(path), *args], capture_output=True, text=True,
+    p = subprocess.run([str(ROOT / "validate" / "sphsw-validate"), "score", str(path), *args], capture_output=True, text=True,
                        cwd=ROOT, timeout=300)
     assert p.returncode in (0, 1), p.stderr
     return p
