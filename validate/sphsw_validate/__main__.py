@@ -16,7 +16,7 @@ from .compare import bitwise, command as compare_command
 from .errors import ValidationError
 from .history import command as history_command
 from .metrics import commands as metric_commands, wave_phase
-from .report import campaign_report
+from .report import campaign_report, models as models_report
 from .version import version_text
 
 EXIT_INPUT = 2
@@ -24,9 +24,19 @@ EXIT_INPUT = 2
 # Each subcommand's main(args) -> exit status.
 COMMANDS = {"score": metric_commands.score_main, "convergence": metric_commands.convergence_main,
             "find-reference": metric_commands.find_reference_main,
-            "campaign": campaign_command.main, "report": campaign_report.main,
+            "campaign": campaign_command.main, "report": lambda a: _report(a),
             "compare": compare_command.main, "bitwise": bitwise.main,
             "wave-phase": wave_phase.main, "history": history_command.main}
+
+
+def _report(a) -> int:
+    """validate report: a campaign's report redrawn, or other models' (--models)."""
+    if a.models is None:
+        return campaign_report.main(a)
+    if a.metrics is not None:
+        raise ValidationError("give METRICS.json (a campaign's report) or --models (with "
+                              "--campaign METRICS.json), not both")
+    return models_report.main(a)
 
 
 class OneLineParser(argparse.ArgumentParser):

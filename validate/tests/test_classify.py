@@ -5,6 +5,7 @@ files: no build, no run)."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -265,6 +266,11 @@ def test_cli_on_stored_baselines(tmp_path):
     for f in ("index.html", "index.md", "compare.json", "overview.png", "run_00.png"):
         assert (tmp_path / "rep" / f).is_file(), f
     assert (tmp_path / "rep" / "run_00.png").read_bytes()[:4] == b"\x89PNG"
+    # index.html links its compare.json (issue 33, item 3), and every link resolves
+    links = re.findall(r'href="([^"]+)"', (tmp_path / "rep" / "index.html").read_text())
+    assert "compare.json" in links and "index.md" in links
+    assert all((tmp_path / "rep" / h).is_file() for h in links), links
+    assert json.loads((tmp_path / "rep" / "compare.json").read_text()) == res
 
     rc, out, err = cli(better, base)
     assert rc == 1 and "regressed" in out and "FAIL" in out.splitlines()[-2]

@@ -128,3 +128,51 @@ def test_a_ladder_all_at_reference_accuracy_has_no_order():
     entries = [("T42", 2e-5, 3e-5), ("T63", 1.9e-5, 3e-5), ("T85", 1.8e-5, 3e-5)]
     t = convergence.table(entries, "l2_h")
     assert t["verdict"] == "at reference accuracy" and t["pass"] and t["least_squares_order"] is None
+
+
+# Issue 33, item 3: any model's ladder, its spacing from its grids.
+
+def test_grid_spacing_is_the_side_of_the_mean_cell():
+    """sqrt(sum(A) / n): for a global grid sqrt(4 pi a^2 / n) (the exact areas sum to the
+    sphere to ~1e-15), so the 4-, 2- and 1-degree grids are 2x apart to rounding."""
+    from sphsw_validate.constants import RADIUS
+    from sphsw_validate.files import grid
+    dx = []
+    for d in (4.0, 2.0, 1.0):
+        nlat, nlon = int(180 / d), int(360 / d)
+        area = grid.exact_cell_areas(grid.regular_bounds(nlat, -90, 90),
+                                     grid.regular_bounds(nlon, 0, 360), RADIUS)
+        dx.append(convergence.grid_spacing(area))
+        assert dx[-1] == pytest.approx(math.sqrt(4 * math.pi * RADIUS ** 2 / area.size) / 1e3,
+                                       rel=1e-12)
+    assert dx[0] / dx[1] == pytest.approx(2.0, rel=1e-12)
+    assert dx[1] / dx[2] == pytest.approx(2.0, rel=1e-12)
+    with pytest.raises(ValidationError):
+        convergence.grid_spacing([1.0, 0.0])
+
+
+def test_any_label_with_the_grids_spacing():
+    """Labels are names ('C48', 'C96', 'C192'); the order comes from the spacings given,
+    e = C dx^3: 3.0 to rounding."""
+    sp = {"C48": (13824, 200.0), "C96": (55296, 100.0), "C192": (221184, 50.0)}
+    entries = [(k, 1e-9 * dx ** 3) for k, (_, dx) in sp.items()]
+    t = convergence.table(entries[::-1], "l2_h", spacings=sp)
+    assert t["kind"] == "grid" and [r["resolution"] for r in t["rows"]] == ["C48", "C96", "C192"]
+    assert [r["n"] for r in t["rows"]] == [13824, 55296, 221184]
+    assert t["least_squares_order"] == pytest.approx(3.0, abs=TOL)
+    with pytest.raises(ValidationError, match="repeated grid spacing"):
+        convergence.table([("a", 1.0), ("b", 0.5)], spacings={"a": (10, 1.0), "b": (10, 1.0)})
+
+
+def test_spacing_from_the_grids_or_the_labels():
+    rungs = [("4deg", 4050, 445.0), ("2deg", 16200, 222.5), ("R2B4", 20480, 199.0)]
+    assert convergence.spacings(rungs) == {"4deg": (4050, 445.0), "2deg": (16200, 222.5),
+                                           "R2B4": (20480, 199.0)}
+    # one common output grid (sphsw, sphsw-spectral, STSWM write 1 degree): the labels
+    one = [("T42", 64800, 89.0), ("T85", 64800, 89.0)]
+    assert convergence.spacings(one) is None
+    with pytest.raises(ValidationError, match="does not say their resolution"):
+        convergence.spacings([("2deg", 64800, 89.0), ("1deg", 64800, 89.0)])
+    with pytest.raises(ValidationError, match="--spacing label"):
+        convergence.spacings(rungs, "label")
+    assert convergence.spacings(one, "grid") == {"T42": (64800, 89.0), "T85": (64800, 89.0)}

@@ -41,7 +41,7 @@ def convergence_tables(rows: list[dict]) -> list[dict]:
             entries = []
             for r in rs:
                 p = next(p for p in r["per_time"] if round(p["time_days"], 6) == day)
-                entries.append((r["resolution"], math.nan if p[m] is None else p[m], _floor(p, m)))
+                entries.append((r["resolution"], math.nan if p[m] is None else p[m], uncertainty.floor(p, m)))
             # the verdict is on l2(h); the other norms are shown against the same order
             tab = score.jsonable(convergence.table(entries, m, expected, saturates))
             t["tables"][m] = tab
@@ -53,13 +53,6 @@ def convergence_tables(rows: list[dict]) -> list[dict]:
         t["core_seconds"] = [r.get("core_seconds") for r in sorted(rs, key=lambda r: r["n"])]
         out.append(t)
     return out
-
-
-def _floor(per_time_row: dict, measure: str) -> float | None:
-    """The error at or below which a rung is at reference accuracy: twice the
-    combined uncertainty of the norm at that day (None: unknown)."""
-    u = per_time_row.get(f"uncertainty_{measure}")
-    return None if u is None else uncertainty.AT_REFERENCE_FACTOR * u
 
 
 CSV_COLUMNS = (["case", "variant", "alpha", "perturbed", "method", "resolution", "n", "ranks",

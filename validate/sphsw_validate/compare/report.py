@@ -1,6 +1,6 @@
 """What `validate compare --report-dir DIR` writes: index.md (the
 pull-request comment, also --markdown), index.html with the figures
-embedded, compare.json and the PNGs: the l2(h) of every run, BASE and HEAD,
+embedded and links to compare.json and index.md, compare.json and the PNGs: the l2(h) of every run, BASE and HEAD,
 and the errors and drifts of each run that improved or regressed. The two
 index files are the templates compare.md.j2 and compare.html.j2
 (report/render.py); every figure and cell comes from the dict of result.py.

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 from ..constants import TIME_TOL_DAYS
 from ..errors import ValidationError
 from ..files import fields, reference, solver
-from . import convergence, score
+from . import convergence, score, uncertainty
 
 EXIT_PASS, EXIT_FAIL = 0, 1
 
@@ -40,6 +41,45 @@ def add_parsers(sub) -> None:
                "                       a figure not to rank; null when unknown.\n"
                "Exit status: 0 valid, 1 not valid (the JSON is still printed), 2 bad input.")
     s.add_argument("run", metavar="RUN.nc", help="run (or any model's field) file to score")
+    _common(s)
+
+    c = sub.add_parser(
+        "convergence", help="convergence table over a resolution ladder",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Score each run against the same reference (the options of score) and "
+                    "print a convergence table of one measure as JSON: the observed order "
+                    "between neighbours and by least squares, over the rungs above the "
+                    "instruments' floor (twice the uncertainty of the measure: the "
+                    "reference's own error plus the scoring's).",
+        epilog="Resolution: each file's label is --labels, else its 'resolution' attribute, "
+               "else its file name; a name only. The spacing: from each file's grid "
+               "(sqrt of its mean cell area, sqrt(4 pi a^2 / points) for a global grid) "
+               "when the files' grids differ, from N<particles> / T<truncation> labels when "
+               "they are all on one grid (--spacing to choose).\n"
+               "Verdict: round-off (errors <= 1e-12), at reference accuracy (fewer than two "
+               "rungs above the floor), not converging, pass / FAIL (--expected-order), "
+               "measured.\nExit status: 0 pass, 1 FAIL or not converging, 2 bad input.")
+    c.add_argument("runs", metavar="RUN.nc", nargs="+", help="runs of one case at several resolutions")
+    c.add_argument("--measure", default="l2_h", choices=score.NORM_KEYS,
+                   help="which error to tabulate (default l2_h)")
+    _common(c)
+    c.add_argument("--labels", metavar="L1,L2,...",
+                   help="the runs' resolution labels, in the order of the files (e.g. "
+                        "4deg,2deg,1deg; default: each file's 'resolution' attribute, else "
+                        "its file name)")
+    c.add_argument("--spacing", choices=convergence.SPACING_CHOICES, default="auto",
+                   help="the rungs' spacing from their grids or from their N.../T... labels "
+                        "(default auto: the grids when they differ)")
+    c.add_argument("--expected-order", metavar="P", type=float,
+                   help="judge the least-squares order: pass at P - 0.5 or above")
+
+    f = sub.add_parser("find-reference", help="print the reference file a run would be scored against")
+    f.add_argument("run", metavar="RUN.nc")
+    f.add_argument("--reference-dir", metavar="DIR")
+
+
+def _common(s) -> None:
+    """The options score and convergence share: the reference, the case, the file's time and names."""
     s.add_argument("--reference", metavar="REF.nc",
                    help="reference field file (default: looked up under reference/ "
                         "from the run's case, alpha and perturbed attributes)")
@@ -54,7 +94,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--variant", metavar="NAME", help="with --case: a catalog variant by name")
     s.add_argument("--time-days", metavar="D", type=float,
                    help="score only the output at day D (default: every run output time, "
-                        "headline numbers at the last); the day of a file without time")
+                        "headline numbers at the last; convergence: the last); the day of a "
+                        "file without time")
     s.add_argument("--start-date", metavar="DATE",
                    help="the date of the case's t = 0 in the file's time units (default: "
                         "2000-01-01 00:00:00, the file contract's nominal date)")
@@ -63,22 +104,6 @@ def add_parsers(sub) -> None:
                         "h + hs), u, v, zeta, hs (topography, added to a depth h only when "
                         "named); default: the contract's names, else CF standard names")
     s.add_argument("--indent", type=int, default=2, help="JSON indent (default 2)")
-
-    c = sub.add_parser("convergence", help="convergence table over a resolution ladder",
-                       description="Score each run (against the same reference) and print "
-                                   "a convergence table of one measure as JSON.")
-    c.add_argument("runs", metavar="RUN.nc", nargs="+", help="runs of one case at several resolutions")
-    c.add_argument("--measure", default="l2_h", choices=score.NORM_KEYS,
-                   help="which error to tabulate (default l2_h)")
-    c.add_argument("--reference", metavar="REF.nc", help="reference for every run")
-    c.add_argument("--reference-dir", metavar="DIR", help="where to look up references")
-    c.add_argument("--time-days", metavar="D", type=float, help="output time (default: last)")
-    c.add_argument("--indent", type=int, default=2, help="JSON indent (default 2)")
-
-    f = sub.add_parser("find-reference", help="print the reference file a run would be scored against")
-    f.add_argument("run", metavar="RUN.nc")
-    f.add_argument("--reference-dir", metavar="DIR")
-
 
 
 def _case(a) -> dict | None:
@@ -92,7 +117,7 @@ def _case(a) -> dict | None:
             "variant": a.variant}
 
 
-def _catalog() -> list | None:
+def catalog_or_none() -> list | None:
     try:
         return solver.catalog()
     except ValidationError:
@@ -103,37 +128,69 @@ def score_main(a) -> int:
     names = fields.parse_names(a.var) or None
     result = score.jsonable(score.score(a.run, a.reference, a.time_days, a.reference_dir, names,
                                         case=_case(a), start_date=a.start_date,
-                                        catalog=_catalog()))
+                                        catalog=catalog_or_none()))
     print(json.dumps(result, indent=a.indent, allow_nan=False))
     return EXIT_PASS if result["verdict"] == "PASS" else EXIT_FAIL
 
 
 def convergence_main(a) -> int:
+    labels = None
+    if a.labels is not None:
+        labels = [x.strip() for x in a.labels.split(",")]
+        if len(labels) != len(a.runs) or not all(labels):
+            raise ValidationError(f"--labels gives {len(labels)} label(s) for {len(a.runs)} "
+                                  f"file(s): one a file, in their order")
+    names = fields.parse_names(a.var) or None
+    case_opts, catalog = _case(a), None
+    results = []
+    for k, path in enumerate(a.runs):
+        r = score.score(path, a.reference, a.time_days, a.reference_dir, names, case=case_opts,
+                        start_date=a.start_date, catalog=catalog)
+        label = labels[k] if labels else (str(r["resolution"]).strip() if r["resolution"]
+                                          not in (None, "") else Path(path).stem)
+        results.append((path, label, r))
+    table = convergence_table(results, a.measure, a.spacing, a.expected_order)
+    print(json.dumps(score.jsonable(table), indent=a.indent, allow_nan=False))
+    return EXIT_PASS if table["pass"] else EXIT_FAIL
+
+
+def convergence_table(results, measure: str = "l2_h", spacing: str = "auto",
+                      expected_order: float | None = None) -> dict:
+    """The convergence table of scored runs [(path, label, score result)] of one case
+    and variant at one day: each rung's floor from its uncertainty, the spacing from
+    the grids or the labels (convergence.spacings). A run that is not valid fails it."""
     entries, runs, case = [], [], None
-    for path in a.runs:
-        r = score.score(path, a.reference, a.time_days, a.reference_dir)
+    for path, label, r in results:
         if case is not None and (r["case"], r["variant"]) != case:
             raise ValidationError(f"{path} is {r['case']} {r['variant']}, not {case[0]} {case[1]}")
         case = (r["case"], r["variant"])
         if runs and abs(r["time_days"] - runs[0]["time_days"]) > TIME_TOL_DAYS:
             raise ValidationError(f"{path} is scored at day {r['time_days']:g}, the first run at "
                                   f"day {runs[0]['time_days']:g}; give --time-days")
-        if r["resolution"] is None:
-            raise ValidationError(f"{path}: no 'resolution' attribute")
-        value = r[a.measure]
-        if value is None and a.measure.endswith("_zeta"):
-            raise ValidationError(f"{path}: {a.measure} not available (no zeta in run or reference)")
-        entries.append((r["resolution"], float("nan") if value is None else value))
-        runs.append({"run": path, "resolution": r["resolution"], "verdict": r["verdict"],
-                     "time_days": r["time_days"], "core_seconds": r["core_seconds"]})
-    table = convergence.table(entries, a.measure)
-    table["case"], table["variant"], table["runs"] = case[0], case[1], runs
+        value = r[measure]
+        if value is None and measure.endswith("_zeta"):
+            raise ValidationError(f"{path}: {measure} not available (no zeta in run or reference)")
+        if value is None and measure.endswith("_wind"):
+            raise ValidationError(f"{path}: {measure} not available (no wind in the file)")
+        entries.append((label, float("nan") if value is None else value,
+                        uncertainty.floor(r, measure)))
+        runs.append({"run": path, "resolution": label, "verdict": r["verdict"],
+                     "time_days": r["time_days"], "core_seconds": r["core_seconds"],
+                     "grid": r["grid"], "grid_points": r["grid_points"],
+                     "grid_spacing_km": r["grid_spacing_km"],
+                     "reference_evaluation": r["reference_evaluation"]})
+    by_grid = convergence.spacings([(x["resolution"], x["grid_points"], x["grid_spacing_km"])
+                                    for x in runs], spacing)
+    table = convergence.table(entries, measure, expected_order, spacings=by_grid)
+    table["spacing_from"] = ("grid: sqrt(mean cell area) [km]" if by_grid is not None else
+                             "label: N^-1/2 (particles) or 1/T (truncation)")
+    table["case"], table["variant"], table["time_days"] = case[0], case[1], runs[0]["time_days"]
+    table["runs"] = runs
     bad_runs = [x["run"] for x in runs if x["verdict"] != "PASS"]
     if bad_runs:
         table["reasons"].append(f"runs with verdict FAIL: {', '.join(bad_runs)}")
         table["pass"] = False
-    print(json.dumps(score.jsonable(table), indent=a.indent, allow_nan=False))
-    return EXIT_PASS if table["pass"] else EXIT_FAIL
+    return table
 
 
 def find_reference_main(a) -> int:

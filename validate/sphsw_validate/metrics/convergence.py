@@ -1,19 +1,30 @@
 """Convergence tables over a resolution ladder.
 
-The resolution attribute names the discretisation: 'N10242' is an SPH run
-with N particles, 'T42' a spectral run at triangular truncation T. The
-error is measured against the mean spacing dx:
+Each rung has a label and a spacing dx. The spacing comes, in the first
+way that applies (spacings()):
 
-    particles:  dx ~ N^(-1/2)       (N particles cover 4 pi a^2)
-    spectral:   dx ~ 1 / T
+  - from the rung's own grid (kind "grid"): the mean spacing
+    dx = sqrt(sum(A) / n) of the file's n cells of areas A (its
+    quadrature: bounds, Gaussian weights, pole half-cells, a cell list's
+    areas), i.e. sqrt(4 pi a^2 / n) for any global grid, in km. The label
+    ('2deg', 'C96', 'R2B4', 'T42', 'N10242', ...) is then a name only.
+    Used when the rungs' grids differ in their number of points;
+  - from the label (kinds "particles", "spectral"), when every rung is on
+    one grid (sphsw, sphsw-spectral and STSWM write their output on the
+    common 1-degree grid, which says nothing of their resolution): 'N10242'
+    is an SPH run with N particles, 'T42' a spectral run at triangular
+    truncation T, and
+
+        particles:  dx ~ N^(-1/2)       (N particles cover 4 pi a^2)
+        spectral:   dx ~ 1 / T
 
 The observed order between neighbouring rungs 1 (coarser) and 2 (finer) is
 
     p = log(e1 / e2) / log(dx1 / dx2),   i.e. log(e1/e2) / log(sqrt(N2/N1))
                                           or log(e1/e2) / log(T2/T1),
 
-and the least-squares order is the slope of log e against log dx over the
-whole ladder. A NaN order (a NaN, zero or negative error) or an
+(the same formula with the grids' dx), and the least-squares order is the
+slope of log e against log dx over the whole ladder. A NaN order (a NaN, zero or negative error) or an
 implausible one (outside [ORDER_MIN, ORDER_MAX]) fails the table.
 
 A rung may carry the floor of its instruments (validate/sphsw_validate/metrics/
@@ -93,6 +104,43 @@ def parse_resolution(resolution: str) -> tuple[str, int]:
     return ("particles" if m.group(1).upper() == "N" else "spectral"), int(m.group(2))
 
 
+def grid_spacing(area) -> float:
+    """The mean spacing [km] of a grid of cells of areas `area` [m^2]: the side of
+    the mean cell, sqrt(sum(A) / n) (sqrt(4 pi a^2 / n) for a global grid)."""
+    a = np.asarray(area, dtype=float)
+    if a.size == 0 or not np.all(np.isfinite(a)) or not np.all(a > 0):
+        raise ValidationError("a grid's spacing needs its cells' positive areas")
+    return math.sqrt(float(np.sum(a)) / a.size) / 1e3
+
+
+SPACING_CHOICES = ("auto", "grid", "label")
+
+
+def spacings(rungs, how: str = "auto") -> dict[str, tuple[int, float]] | None:
+    """How a ladder's spacing is measured: rungs are (label, points, grid spacing
+    [km]) of each file. Returns {label: (points, dx)} to measure it from the grids
+    (table()'s `spacings`), or None to measure it from the labels (N<particles>,
+    T<truncation>).
+
+    how: "grid" or "label" as asked; "auto": the grids when their numbers of points
+    differ, the labels when every rung is on one grid (then the labels must be N...
+    or T...: a common output grid does not say a model's resolution)."""
+    rungs = [(str(label).strip(), int(n), float(dx)) for label, n, dx in rungs]
+    if how not in SPACING_CHOICES:
+        raise ValidationError(f"spacing {how!r}: one of {', '.join(SPACING_CHOICES)}")
+    one_grid = len({n for _, n, _ in rungs}) == 1
+    if how == "label" or (how == "auto" and one_grid):
+        bad = [label for label, _, _ in rungs if not _RESOLUTION.match(label)]
+        if bad:
+            why = (f"every file is on one grid of {rungs[0][1]} points, which does not say "
+                   f"their resolution: label them N<particles> or T<truncation>"
+                   if how == "auto" else "--spacing label needs N<particles> or T<truncation>")
+            raise ValidationError(f"resolution {', '.join(map(repr, bad))}: {why} "
+                                  f"(or give files on their own grids)")
+        return None
+    return {label: (n, dx) for label, n, dx in rungs}
+
+
 def spacing(kind: str, n: int) -> float:
     """Mean spacing (dimensionless, up to a constant that cancels in orders)."""
     if kind == "particles":
@@ -124,10 +172,12 @@ def plausible(p: float) -> bool:
 
 
 def table(entries, measure: str = "error", expected_order: float | None = None,
-          saturates: str | None = None) -> dict:
+          saturates: str | None = None, spacings: dict | None = None) -> dict:
     """Convergence table from (resolution, error) or (resolution, error,
     floor) entries, any order; floor: the error at or below which the rung
-    is at reference accuracy (None: unknown).
+    is at reference accuracy (None: unknown). spacings: {resolution:
+    (points, dx [km])} of each rung's grid (kind "grid", any labels; see
+    spacings()); None: the spacing from the N.../T... labels.
 
     Returns {"measure", "kind", "rows": [{"resolution", "n", "spacing",
     "error", "floor", "order", "roundoff", "at_reference_accuracy"}...]
@@ -142,24 +192,34 @@ def table(entries, measure: str = "error", expected_order: float | None = None,
         raise ValidationError(f"a convergence table needs at least 2 resolutions, got {len(entries)}")
     parsed = []
     for entry in entries:
-        resolution, error = entry[0], entry[1]
+        resolution, error = str(entry[0]).strip(), entry[1]
         floor = entry[2] if len(entry) > 2 else None
-        kind, n = parse_resolution(resolution)
-        parsed.append((kind, n, str(resolution).strip(), float(error),
-                       None if floor is None or not math.isfinite(float(floor)) else float(floor)))
+        if spacings is not None:
+            if resolution not in spacings:
+                raise ValidationError(f"no grid spacing for the rung {resolution!r}")
+            n, dx = spacings[resolution]
+            kind = "grid"
+        else:
+            kind, n = parse_resolution(resolution)
+            dx = spacing(kind, n)
+        parsed.append((kind, n, resolution, float(error),
+                       None if floor is None or not math.isfinite(float(floor)) else float(floor),
+                       float(dx)))
     kinds = {p[0] for p in parsed}
     if len(kinds) != 1:
         raise ValidationError(f"a ladder mixes particle and spectral resolutions: "
                               f"{', '.join(p[2] for p in parsed)}")
     kind = kinds.pop()
-    ns = [p[1] for p in parsed]
-    if len(set(ns)) != len(ns):
-        raise ValidationError(f"repeated resolution in the ladder: {', '.join(p[2] for p in parsed)}")
-    parsed.sort(key=lambda p: p[1])  # coarse to fine
+    labels = [p[2] for p in parsed]
+    if len(set(labels)) != len(labels) or len({p[5] for p in parsed}) != len(parsed):
+        what = "resolution" if len(set(labels)) != len(labels) or kind != "grid" else \
+            "grid spacing (two rungs on grids of as many points)"
+        raise ValidationError(f"repeated {what} in the ladder: "
+                              f"{', '.join(f'{p[2]} ({p[1]})' if kind == 'grid' else p[2] for p in parsed)}")
+    parsed.sort(key=lambda p: -p[5])  # coarse to fine
 
     rows, reasons = [], []
-    for i, (_, n, res, err, floor) in enumerate(parsed):
-        dx = spacing(kind, n)
+    for i, (_, n, res, err, floor, dx) in enumerate(parsed):
         at_roundoff = math.isfinite(err) and 0 <= err <= ROUNDOFF
         at_floor = floor is not None and math.isfinite(err) and err <= floor and not at_roundoff
         row = {"resolution": res, "n": n, "spacing": dx, "error": err, "floor": floor, "order": None,

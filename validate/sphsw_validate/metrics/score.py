@@ -66,7 +66,7 @@ from ..constants import TIME_TOL_DAYS
 from ..errors import ValidationError
 from ..files import fields, interpolate, reference, remap, solver, spectral
 from ..files.fields import FieldFile
-from . import conservation, norms, stability, uncertainty
+from . import conservation, convergence, norms, stability, uncertainty
 
 PROVENANCE_KEYS = ("git_commit", "git_dirty", "compiler", "build_type", "compiler_flags",
                    "mpi_library", "netcdf_library", "ranks", "host", "start_utc", "end_utc",
@@ -314,6 +314,8 @@ def score(run_path, reference_path=None, time_days: float | None = None,
         "time_days": headline["time_days"],
         "height_measure": height_measure,
         "grid": (cmp.original or run).grid,
+        "grid_points": int((cmp.original or run).area.size),
+        "grid_spacing_km": convergence.grid_spacing((cmp.original or run).area),
         "reference_evaluation": cmp.evaluation,
     }
     for key in NORM_KEYS:

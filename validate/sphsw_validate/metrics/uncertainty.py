@@ -79,6 +79,15 @@ def add(row: dict, ref_errors: dict, interpolation_errors: dict) -> None:
             row[f"at_reference_accuracy_{q}"] = bool(value <= AT_REFERENCE_FACTOR * u)
 
 
+def floor(row: dict, measure: str) -> float | None:
+    """The error of `measure` (e.g. 'l2_h') at or below which a score row (a
+    headline or per_time row) is at reference accuracy: AT_REFERENCE_FACTOR
+    times its combined uncertainty (None: unknown). The floor of a
+    convergence table's rung (convergence.py)."""
+    u = row.get(f"uncertainty_{measure}")
+    return None if u is None else AT_REFERENCE_FACTOR * u
+
+
 def exact_interpolation() -> dict[str, float]:
     """The interpolation error where the run's values are at the reference's points."""
     return {f"{n}_{q}": 0.0 for q in QUANTITIES for n in NORMS}

@@ -264,6 +264,10 @@ GENERATED = ("index.md", "index.html")
 
 
 def main(a) -> int:
+    if getattr(a, "models", None) is None and (getattr(a, "campaign", None) or getattr(a, "out", None)):
+        raise ValidationError("--campaign and --out go with --models")
+    if a.metrics is None:
+        raise ValidationError("give a campaign's METRICS.json, or --models MODELS.toml")
     path = Path(a.metrics)
     try:
         m = json.loads(path.read_text())
@@ -289,9 +293,22 @@ def main(a) -> int:
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("report", help="redraw a campaign report from its metrics.json",
+    p = sub.add_parser("report", help="redraw a campaign report from its metrics.json, or report "
+                                      "other models' scores beside a campaign's (--models)",
                        description="Redraw index.md/html and the figures of a report folder "
                                    "from its metrics.json and the run files it names (relative "
                                    "to the folder). A map whose run file is not found is kept "
-                                   "from the folder if it has one, and said so on stderr.")
-    p.add_argument("metrics", metavar="METRICS.json")
+                                   "from the folder if it has one, and said so on stderr. "
+                                   "With --models: score the files a manifest lists (models, "
+                                   "files, resolutions, core seconds, variables) and report them "
+                                   "beside the sphsw and spectral rows of a campaign's "
+                                   "metrics.json (docs/user/scoring.md).")
+    p.add_argument("metrics", metavar="METRICS.json", nargs="?",
+                   help="the campaign's metrics.json whose report to redraw")
+    p.add_argument("--models", metavar="MODELS.toml",
+                   help="a manifest (TOML or JSON) of other models' files to score and report")
+    p.add_argument("--campaign", metavar="METRICS.json",
+                   help="with --models: the campaign whose sphsw and spectral rows go beside "
+                        "them (default: the manifest's `campaign`)")
+    p.add_argument("--out", metavar="DIR",
+                   help="with --models: the report folder (default reports/models-<manifest>)")

@@ -191,7 +191,9 @@ def convergence_figure(conv: list[dict], out: Path) -> str | None:
         ax.set_xticks(ns)
         ax.set_xticklabels([str(x) for x in ns])
         ax.set_xlim(min(ns) / 1.25, max(ns) * 1.25)
-        ax.set_xlabel("particles N" if c["method"] == "sph" else "truncation T", fontsize=FONT)
+        kind = c["tables"]["l2_h"].get("kind") or ("particles" if c["method"] == "sph" else "spectral")
+        ax.set_xlabel({"particles": "particles N", "spectral": "truncation T"}.get(
+            kind, "grid points (spacing from the grid)"), fontsize=FONT)
         ax.set_ylabel("normalised error", fontsize=FONT)
         ax.tick_params(labelsize=FONT - 1)
         ax.legend(fontsize=FONT - 1)
@@ -238,9 +240,13 @@ def speed_figure(points: dict, out: Path) -> str | None:
     fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.0 * rows), squeeze=False,
                              constrained_layout=True)
     styles = {"sph": ("o-", "C0"), "spectral": ("s--", "C3")}
+    others = [("x-", "C2"), ("D-.", "C4"), ("v:", "C1"), ("P-", "C5"), ("*--", "C6")]
+    for method in dict.fromkeys(m for p in points.values() for m in p["methods"]):
+        if method not in styles:   # other models (report/models.py), each its own style
+            styles[method] = others[(len(styles) - 2) % len(others)]
     for ax, (case, p) in zip(axes.flat, points.items()):
         for method, pts in p["methods"].items():
-            st, col = styles.get(method, ("x-", "C2"))
+            st, col = styles[method]
             ax.loglog([x[0] for x in pts], [x[1] for x in pts], st, color=col, ms=3,
                       label=method)
             for x in pts:
