@@ -86,3 +86,11 @@ add_test(NAME solver_floors
 add_test(NAME solver_floors_check
          COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/structure)
 set_tests_properties(solver_floors solver_floors_check PROPERTIES LABELS unit)
+
+# A corrupt restart file or checkpoint fails with exit 2, never a crash
+# (issue 37): a seeded fuzz of byte flips and truncations, about a minute.
+add_test(NAME restart_fuzz
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/restart_fuzz.py $<TARGET_FILE:sphsw>
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart_fuzz)
+set_tests_properties(restart_fuzz PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                     PROCESSORS 2 TIMEOUT 300 LABELS slow)

@@ -11,6 +11,7 @@
 #include "solver/file_contract/provenance.hpp"
 #include "solver/file_contract/run_attributes.hpp"
 #include "cases/registry.hpp"
+#include "solver/output/isolated_read.hpp"
 #include "solver/run/run_request.hpp"
 
 #include <algorithm>
@@ -42,6 +43,8 @@ double radians(double deg) { return deg * 3.14159265358979323846 / 180.0; }
 // a points file; a case without an exact solution gets hs alone (its
 // reference is spectral, but a scorer needs the topography at its points).
 int write_at_points(const Case& c, const ReferenceOptions& o, const format::Provenance& provenance) {
+  // A corrupt points file fails with one line, not an abort inside libhdf5.
+  probe_read_in_child(o.points, [&] { format::read_points(o.points); });
   const format::PointList points = format::read_points(o.points);
   const bool exact = c.has_exact_solution();
   if (!exact && !c.terms().topography)

@@ -18,6 +18,8 @@
 #include "solver/simulation/stability_check.hpp"
 #include "solver/run/run_request.hpp"
 #include "solver/run/run_settings.hpp"
+#include "solver/output/reconstruction_check.hpp"
+#include "solver/output/run_file_size.hpp"
 
 #include <mpi.h>
 #include <unistd.h>
@@ -26,6 +28,7 @@
 #include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -39,6 +42,20 @@ bool& in_collective_phase() {
 }
 
 namespace {
+
+// Where a run that blew up leaves its last good state.
+std::string last_good_path(const std::string& out) { return out + ".last-good.nc"; }
+
+// A number in a text (a message, an attribute) that reads back as the same
+// double: the fewest significant digits that do (0.4, not 0.40000000000000002).
+std::string exact(double x) {
+  char buf[32];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
 
 // The checks before anything is computed: run length, output days, and that
 // the output can be written (by the root rank, which writes; every rank
@@ -81,7 +98,28 @@ void check(ResolvedRun& run, const RunRequest& r, int rank) {
   if (rank == 0) {
     try {
       format::check_writable(r.out);
-      format::remove_stale_partials(r.out); // of runs killed before they could (SIGKILL)
+      // Of runs of this output killed before they could (SIGKILL): the run
+      // file's, the checkpoint's and the last good state's partials whose
+      // process no longer runs (a live run's are kept).
+      for (const std::string& mine : {r.out, run.checkpoint, last_good_path(r.out)})
+        format::remove_stale_partials(mine);
+      // The space the run's files will take, before the run rather than
+      // after it: the run file, and as much again for its checkpoints (the
+      // last one is on disk while the run file is written, and a new one
+      // is written beside the old). The estimate is the file's, not its
+      // uncompressed size (run_file_size.hpp).
+      RunFileShape shape;
+      shape.particles = run.settings.simulation.particles;
+      shape.outputs = output_days.size();
+      shape.vorticity = run.test_case->terms().momentum;
+      shape.topography = run.test_case->terms().topography;
+      const double need = estimated_run_file_bytes(shape) * (run.checkpoint_every > 0 ? 2 : 1);
+      try {
+        format::check_free_space(r.out, static_cast<std::size_t>(need));
+      } catch (const std::exception& e) {
+        throw std::runtime_error(std::string("cannot run: ") + e.what() +
+                                 (run.checkpoint_every > 0 ? " (the run file and its checkpoints)" : ""));
+      }
     } catch (const std::exception& e) {
       problem = e.what();
     }
@@ -250,7 +288,9 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
     a.numbers["restart_day"] = run.start_day;
   }
   if (!run.catalog_note.empty()) a.text["catalog_solver_settings"] = run.catalog_note;
-  if (run.resume) a.text["resumed_from"] = run.checkpoint; // after a kill: the same run, bitwise
+  // After a kill: the same run, bitwise. A portable path, as restart_from
+  // and command_line (no absolute path of the machine).
+  if (run.resume) a.text["resumed_from"] = format::portable_path(run.checkpoint);
   a.numbers["time_step"] = out.summary.mean_time_step;
   a.numbers["mass_fit_depth_error"] = out.init.mass_fit.max_relative_error;
   if (!run.resume) a.numbers["setup_seconds"] = out.setup_seconds;
@@ -262,16 +302,29 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
   return a;
 }
 
-// Exit status of a run that blew up (docs/user/command_line.md, docs/design/solver.md).
+// Exit status of a run that blew up, and of one whose output fields failed
+// their check against the particles (docs/user/command_line.md,
+// docs/design/solver.md).
 constexpr int exit_unstable = 3;
+constexpr int exit_unreconstructable = 4;
+
+// The provenance attributes; command_line and history are quoted for a
+// shell by the file contract (solver/file_contract/shell_quote.hpp:
+// `--variant 'u0 doubled'` stays one word), so that either can be pasted to
+// run the command again.
+void add_provenance(const format::Provenance& provenance, format::Attributes& a) { provenance.add_to(a); }
 
 // A run that failed the stability check: nothing at --out (it is written
 // only at the end), the last state that passed the check in
-// OUT.last-good.nc (a run file with completed = 0, usable with --restart),
-// one line naming the step, day, particle and quantity, exit 3.
+// OUT.last-good.nc (a run file with completed = 0), one line naming the
+// step, day, particle and quantity, exit 3. The line says how the last good
+// state can be continued: --restart with the same options blows up again
+// at the same step (bitwise), and a restart keeps every option of the
+// file but one: a last good state may be continued with a smaller --cfl
+// (run_request.cpp).
 int report_blow_up(const RunUnstable& e, const ResolvedRun& run, const Simulation& sim, const RunRecorder& recorder,
                    RunOutcome& out, const RunRequest& r, format::Provenance& provenance, bool talk) {
-  const std::string last_good = r.out + ".last-good.nc";
+  const std::string last_good = last_good_path(r.out);
   std::string where = "; no state passed the check, nothing written";
   if (e.has_last_good) {
     const RunRecorder kept = recorder.up_to(e.last_good, e.last_good_diagnostics, sim);
@@ -285,16 +338,45 @@ int report_blow_up(const RunUnstable& e, const ResolvedRun& run, const Simulatio
     a.text["incomplete"] = "the run blew up at " + e.instability.text() +
                            "; this is the last state that passed the stability check";
     in_collective_phase() = false;
-    provenance.add_to(a);
+    add_provenance(provenance, a);
     kept.write(last_good, a, out.summary.steps);
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "; the last good state (step %ld, day %.6g) is in ", static_cast<long>(figures[0]),
-                  figures[1] / earth::day);
-    where = buf + last_good + " (usable with --restart); nothing written to " + r.out;
+    const std::string cfl = exact(run.settings.simulation.cfl);
+    where = "; the last good state (step " + std::to_string(static_cast<long>(figures[0])) + ", day " +
+            exact(figures[1] / earth::day) + ") is in " + last_good + " (--restart " + last_good +
+            " --cfl C with C below " + cfl + " continues it; the same options blow up again at the same step); "
+            "nothing written to " + r.out;
   }
   if (talk && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n"); // ends the progress line
   if (sim.rank() == 0) std::fprintf(stderr, "sphsw: unstable: %s%s\n", e.instability.text().c_str(), where.c_str());
   return exit_unstable;
+}
+
+// The disk of --out has no room for the finished run file (others filled
+// it during the run): the file goes to the temporary directory ($TMPDIR, or
+// /tmp) if that has room, and the line says where; else what is kept (a
+// checkpoint, which --resume continues) or that nothing is. Exit 2 (a
+// failed write) either way. On the root rank, which alone writes.
+int keep_run_file(const RunRecorder& recorder, const format::Attributes& a, long steps, const RunRequest& r,
+                  const ResolvedRun& run, const std::string& why) {
+  namespace fs = std::filesystem;
+  const char* tmp = std::getenv("TMPDIR");
+  const fs::path elsewhere = fs::path(tmp && *tmp ? tmp : "/tmp") / fs::path(r.out).filename();
+  std::string kept;
+  std::error_code ec;
+  if (!fs::equivalent(elsewhere.parent_path(), fs::path(r.out).has_parent_path() ? fs::path(r.out).parent_path()
+                                                                                  : fs::path("."), ec)) {
+    try {
+      recorder.write(elsewhere.string(), a, steps);
+      kept = "; the run file is at " + elsewhere.string() + " instead (move it to " + r.out + ")";
+    } catch (const std::exception&) {
+    }
+  }
+  if (kept.empty())
+    kept = run.checkpoint_every > 0 && fs::exists(run.checkpoint)
+               ? "; the checkpoint " + run.checkpoint + " is kept: free space and run the same command with --resume"
+               : "; the computed run is lost (no file system had room for it)";
+  std::fprintf(stderr, "sphsw: error: cannot write '%s': %s%s\n", r.out.c_str(), why.c_str(), kept.c_str());
+  return 2;
 }
 
 int run(const RunRequest& r, int argc, const char* const* argv) {
@@ -329,7 +411,7 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
       format::Attributes a = record(run, sim, now, r.restart);
       a.numbers["completed"] = 0;
       a.text["incomplete"] = "checkpoint at step " + std::to_string(state.steps) + ", day " +
-                             std::to_string(state.time / earth::day) + " (sphsw run ... --resume continues it)";
+                             exact(state.time / earth::day) + " (sphsw run ... --resume continues it)";
       a.text["checkpoint_of"] = identity;
       a.numbers["checkpoint_outputs"] = static_cast<double>(outputs);
       a.numbers["checkpoint_first_step"] = static_cast<double>(out.first_step);
@@ -337,18 +419,42 @@ int run(const RunRequest& r, int argc, const char* const* argv) {
       kept.write(run.checkpoint, a, now.summary.steps);
     };
   try {
-    execute(run, sim, recorder, talk, r.restart, out, checkpoint);
-  } catch (const RunUnstable& e) {
-    return report_blow_up(e, run, sim, recorder, out, r, provenance, talk);
+    try {
+      execute(run, sim, recorder, talk, r.restart, out, checkpoint);
+    } catch (const RunUnstable& e) {
+      return report_blow_up(e, run, sim, recorder, out, r, provenance, talk);
+    }
   } catch (const TooManySteps&) {
     in_collective_phase() = false; // every rank refuses alike: no rank waits in a collective
     throw;                         // bad input: exit 2 (main)
+  } catch (const RunUnreconstructable& e) {
+    // At an output, a checkpoint or the last good state: the grid fields
+    // would be nonsense, so nothing is written (every rank is here).
+    in_collective_phase() = false;
+    if (talk && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n"); // ends the progress line
+    if (rank == 0)
+      std::fprintf(stderr,
+                   "sphsw: output reconstruction failed: %s; the kernel's support is too small for the %s "
+                   "reconstruction (--eta %g; give a larger --eta, or --output-reconstruction shepard); nothing "
+                   "written to %s\n",
+                   e.what(), output_reconstructions.name(s.scheme.output).c_str(), s.scheme.eta,
+                   r.out.c_str());
+    return exit_unreconstructable;
   }
 
   format::Attributes a = record(run, sim, out, r.restart);
   add_parallel_figures(sim, out.summary, a, talk);
   in_collective_phase() = false; // the root writes alone from here
-  provenance.add_to(a);
+  add_provenance(provenance, a);
+  if (rank == 0) {
+    // The space was there when the run started; if others took it since,
+    // the computed run is not thrown away (keep_run_file).
+    try {
+      format::check_free_space(r.out, recorder.expected_bytes());
+    } catch (const std::exception& e) {
+      return keep_run_file(recorder, a, out.summary.steps, r, run, e.what());
+    }
+  }
   recorder.write(r.out, a, out.summary.steps);
   if (rank == 0 && run.checkpoint_every > 0) std::remove(run.checkpoint.c_str()); // the run is whole now
   if (talk)
@@ -399,7 +505,8 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
   sub->footer("Exit status: 0 done (the run file is at --out); 2 bad input or a failed write (one line on stderr, "
               "nothing written); 3 unstable: a step failed the stability check (non-finite state, depth <= 0, a "
               "particle off the sphere, or the step's Courant number beyond 2 x --cfl); the last good state is in "
-              "OUT.last-good.nc (usable with --restart) and nothing is written to --out.");
+              "OUT.last-good.nc (--restart continues it with a smaller --cfl) and nothing is written to --out; 4 an "
+              "output's grid depth is no reconstruction of the particles (too small an --eta), nothing written.");
   return [r, texts, table, argc, argv] {
     for (const auto& [name, opt] : table)
       if (opt->count() > 0) r->given[name] = texts->at(name);

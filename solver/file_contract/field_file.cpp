@@ -199,8 +199,13 @@ void write_field_file(const std::string& path, const FieldFile& file) {
     // the file system has its size free, with a margin of 10 % and 1 MiB for
     // the on-disk layout. (A disk filled by others between the check and the
     // write can still hit the library's bug.)
-    const std::size_t bytes = encoded_size(file);
-    check_free_space(path, bytes + bytes / 10 + (1u << 20));
+    // A writer that knows its file's size (a run file) saves the encoding.
+    if (file.expected_bytes) {
+      check_free_space(path, file.expected_bytes);
+    } else {
+      const std::size_t bytes = encoded_size(file);
+      check_free_space(path, bytes + bytes / 10 + (1u << 20));
+    }
     nc_check(nc_create(tmp.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid), "creating " + tmp);
     write_contents(ncid, file);
     const int status = nc_close(ncid);

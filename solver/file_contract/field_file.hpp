@@ -45,6 +45,11 @@ struct FieldFile {
   // Called with the open root group id before closing, to add groups (the
   // solver's particles and diagnostics). May be empty.
   std::function<void(int ncid)> add_groups;
+  // The writer's own estimate of the file's bytes (a bound of the deflated
+  // file, e.g. solver/output/run_file_size.hpp), checked against the free
+  // space as it is; 0: the file is sized by building it in memory
+  // uncompressed, with a margin (a safe bound, up to 2.6 times the file).
+  std::size_t expected_bytes = 0;
 };
 
 // Writes 'file' to 'path' atomically. Throws std::runtime_error with one line

@@ -188,6 +188,17 @@ void check_restart_state(const ParticleSnapshot& s, double radius, bool momentum
     // over any run and far below any real displacement.
     const double r = std::sqrt(s.x[i] * s.x[i] + s.y[i] * s.y[i] + s.z[i] * s.z[i]);
     if (!(std::abs(r / radius - 1) <= 1e-9)) throw bad(i, "|X| - a [m]", r - radius, "must be 0: on the sphere");
+    // The velocity is tangent: the kicks are tangent and the drift carries
+    // it by parallel transport, so its radial part u . X / |X| is round-off
+    // of its components (measured at most 2.2e-16 |u| in the run
+    // files of every case, N = 642). The run would drop a radial part (every step
+    // projects onto the tangent plane), so one beyond 1e-9 |u| (the
+    // position's tolerance) is refused rather than lost. The floor of
+    // 1e-12 m/s is round-off of a particle at rest.
+    const double speed = std::sqrt(s.u[i] * s.u[i] + s.v[i] * s.v[i] + s.w[i] * s.w[i]);
+    const double radial = (s.u[i] * s.x[i] + s.v[i] * s.y[i] + s.w[i] * s.z[i]) / r;
+    if (!(std::abs(radial) <= 1e-9 * speed + 1e-12))
+      throw bad(i, "radial velocity u . X / |X| [m/s]", radial, "must be 0: the velocity is tangent to the sphere");
     if (momentum) {
       if (!(s.m[i] > 0)) throw bad(i, "mass m", s.m[i], "must be > 0");
       if (!(s.h[i] > 0)) throw bad(i, "depth h", s.h[i], "must be > 0");

@@ -1,7 +1,11 @@
 #include "solver/output/run_recorder.hpp"
 
 #include "solver/output/grid_interpolation.hpp"
+#include "solver/output/reconstruction_check.hpp"
 #include "solver/output/restart_file.hpp"
+#include "solver/output/run_file_size.hpp"
+
+#include <mpi.h>
 
 #include <netcdf.h>
 
@@ -32,43 +36,83 @@ RunRecorder RunRecorder::up_to(const ParticleSnapshot& state, std::size_t diagno
                                const Simulation& sim) const {
   RunRecorder r = *this;
   if (r.diagnostics_.size() > diagnostics_rows) r.diagnostics_.resize(diagnostics_rows);
+  // A state at an output time (a checkpoint taken there, a run that blew
+  // up just after it) is that output: its level is replaced by the state,
+  // which carries the restart quantities, rather than repeated, so that
+  // every file's times increase strictly (a reader's time axis, `validate
+  // score`, `--restart`). The replaced level is the same state, so the
+  // same values.
+  while (r.root_ && !r.times_.empty() && r.times_.back() >= state.time) r.drop_last_level();
   r.record_snapshot(state, sim);
   return r;
 }
 
 void RunRecorder::record_snapshot(ParticleSnapshot all, const Simulation& sim) {
   root_ = sim.rank() == 0;
-  if (!root_) return;
-  Particles p;
-  p.resize(all.size());
-  p.owned = all.size();
-  p.id = all.id;
-  p.x = all.x; p.y = all.y; p.z = all.z;
-  p.u = all.u; p.v = all.v; p.w = all.w;
-  p.m = all.m; p.h = all.h;
-  const GridFields f = interpolate_to_grid(p, all.zeta, sim.kernel(), earth::radius, grid_,
-                                           sim.settings().scheme.output, sim.smoothing_length(),
-                                           all.volume.empty() ? nullptr : &all.volume);
-  if (all.zeta.empty()) sim_has_no_vorticity_ = true;
-  times_.push_back(all.time);
-  h_.insert(h_.end(), f.h.begin(), f.h.end());
-  u_.insert(u_.end(), f.u.begin(), f.u.end());
-  v_.insert(v_.end(), f.v.begin(), f.v.end());
-  zeta_.insert(zeta_.end(), f.zeta.begin(), f.zeta.end());
-  if (!snapshots_.empty()) {
-    auto& previous = snapshots_.back();
-    for (auto* a : {&previous.ax, &previous.ay, &previous.az, &previous.zeta, &previous.balsara,
-                    &previous.velocity_gradient, &previous.volume})
-      std::vector<double>().swap(*a);
+  std::string problem;
+  if (root_) {
+    Particles p;
+    p.resize(all.size());
+    p.owned = all.size();
+    p.id = all.id;
+    p.x = all.x; p.y = all.y; p.z = all.z;
+    p.u = all.u; p.v = all.v; p.w = all.w;
+    p.m = all.m; p.h = all.h;
+    const GridFields f = interpolate_to_grid(p, all.zeta, sim.kernel(), earth::radius, grid_,
+                                             sim.settings().scheme.output, sim.smoothing_length(),
+                                             all.volume.empty() ? nullptr : &all.volume);
+    // The output checks its own reconstruction (reconstruction_check.hpp).
+    if (const auto why = depth_reconstruction_problem(f.h, all.h, all.time)) {
+      problem = *why;
+    } else {
+      if (all.zeta.empty()) sim_has_no_vorticity_ = true;
+      times_.push_back(all.time);
+      h_.insert(h_.end(), f.h.begin(), f.h.end());
+      u_.insert(u_.end(), f.u.begin(), f.u.end());
+      v_.insert(v_.end(), f.v.begin(), f.v.end());
+      zeta_.insert(zeta_.end(), f.zeta.begin(), f.zeta.end());
+      if (!snapshots_.empty()) {
+        auto& previous = snapshots_.back();
+        for (auto* a : {&previous.ax, &previous.ay, &previous.az, &previous.zeta, &previous.balsara,
+                        &previous.velocity_gradient, &previous.volume})
+          std::vector<double>().swap(*a);
+      }
+      snapshots_.push_back(std::move(all));
+    }
   }
-  snapshots_.push_back(std::move(all));
+  // Every rank learns the root's verdict and stops with it (collective: the
+  // callers record on every rank).
+  int length = static_cast<int>(problem.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, sim.communicator());
+  problem.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(problem.data(), length, MPI_CHAR, 0, sim.communicator());
+  if (!problem.empty()) throw RunUnreconstructable(problem);
+}
+
+void RunRecorder::drop_last_level() {
+  const std::size_t cells = grid_.size();
+  times_.pop_back();
+  for (auto* field : {&h_, &u_, &v_, &zeta_}) field->resize(field->size() - std::min(cells, field->size()));
+  snapshots_.pop_back();
 }
 
 void RunRecorder::record_diagnostics(const DiagnosticRecord& d) { diagnostics_.push_back(d); }
 
+std::size_t RunRecorder::expected_bytes() const {
+  RunFileShape shape;
+  shape.particles = snapshots_.empty() ? 0 : snapshots_.front().id.size();
+  shape.outputs = times_.size();
+  shape.diagnostics_rows = diagnostics_.size();
+  shape.vorticity = !sim_has_no_vorticity_;
+  shape.topography = topography_;
+  shape.restart_columns = 16;
+  return static_cast<std::size_t>(estimated_run_file_bytes(shape));
+}
+
 void RunRecorder::write(const std::string& path, format::Attributes attributes, long steps) const {
   if (!root_) return; // the root rank holds the gathered outputs
   format::FieldFile file;
+  file.expected_bytes = expected_bytes();
   file.grid = grid_;
   file.time_seconds = times_;
   auto add = [&](format::GridVariable var, const std::vector<double>& values) {

@@ -16,7 +16,9 @@ class RunRecorder {
 public:
   explicit RunRecorder(const Simulation& sim);
 
-  void record_output(const Simulation& sim);            // at an output time (collective)
+  // At an output time (collective). Throws RunUnreconstructable on every
+  // rank when the grid depth fails its check (reconstruction_check.hpp).
+  void record_output(const Simulation& sim);
   void record_diagnostics(const DiagnosticRecord& d);   // at a diagnostic step
   // An output of a state taken before (root rank: every particle; elsewhere
   // empty, and nothing is recorded); record_output is this of sim.snapshot().
@@ -24,8 +26,9 @@ public:
 
   // This record up to a state that is not an output time (a checkpoint,
   // the last good state of a blown-up run): its first 'diagnostics_rows'
-  // rows, then 'state' as its last time, so that the file it writes is a
-  // run file whose last particle time is 'state' (sphsw run --restart).
+  // rows, then 'state' as its last time (replacing an output at its time,
+  // so that times increase strictly), so that the file it writes is a run
+  // file whose last particle time is 'state' (sphsw run --restart).
   RunRecorder up_to(const ParticleSnapshot& state, std::size_t diagnostics_rows, const Simulation& sim) const;
   std::size_t outputs() const { return times_.size(); }
 
@@ -37,11 +40,17 @@ public:
 
   const std::vector<DiagnosticRecord>& diagnostics() const { return diagnostics_; }
 
+  // The bytes write() will take at most (run_file_size.hpp), from this
+  // record's shape: what the write checks against the free space.
+  std::size_t expected_bytes() const;
+
   // Writes atomically (on the root rank; the others hold nothing to write);
   // attributes are the caller's (case, method, provenance).
   void write(const std::string& path, format::Attributes attributes, long steps) const;
 
 private:
+  void drop_last_level(); // the last output time's fields and particles
+
   format::LatLonGrid grid_;
   bool topography_;
   std::vector<double> hs_grid_;

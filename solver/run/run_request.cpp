@@ -1,6 +1,7 @@
 #include "solver/run/run_request.hpp"
 
 #include "cases/registry.hpp"
+#include "solver/output/isolated_read.hpp"
 
 #include <cctype>
 #include <cmath>
@@ -78,9 +79,20 @@ ResolvedRun resolve(const RunRequest& r) {
   CaseOptions options;
   std::string case_id = r.case_id;
   if (!r.restart.empty()) {
+    // A corrupt file must fail with one line, not abort inside libhdf5.
+    probe_read_on_root(r.restart, [&] { read_restart(r.restart); }, MPI_COMM_WORLD);
     run.restart = read_restart(r.restart);
     options = case_from_restart(r, run.restart->attributes, case_id);
-    restore_settings(run.settings, run.restart->attributes, r.restart, given);
+    // The last good state of a run that blew up continues, with the same
+    // options, to the same blow-up (bitwise); it may be continued with a
+    // smaller --cfl instead, which no longer is the unsplit run.
+    const auto& a = run.restart->attributes;
+    const auto completed = a.numbers.find("completed");
+    const auto incomplete = a.text.find("incomplete");
+    const bool last_good = completed != a.numbers.end() && completed->second == 0 && incomplete != a.text.end() &&
+                           incomplete->second.rfind("the run blew up", 0) == 0;
+    restore_settings(run.settings, a, r.restart, given,
+                     last_good ? std::set<std::string>{"cfl"} : std::set<std::string>{});
     run.start_day = run.restart->state.time / earth::day;
   } else if (case_id.empty()) {
     throw std::invalid_argument("--case is required (or --restart RUN.nc)");
@@ -96,6 +108,13 @@ ResolvedRun resolve(const RunRequest& r) {
   // restart has them from its file already.
   if (!run.restart) run.catalog_note = apply_catalog_settings(run.settings, run.test_case->catalog(), given_names);
   for (const auto& [name, value] : given) find_setting_option(name)->set(run.settings, value);
+  // A last good state continued with a smaller --cfl: its last step's
+  // Courant number was the old --cfl's and passed that check; judged
+  // against the new one it would refuse the state before any step of its
+  // own. The first step measures it anew.
+  if (run.restart && run.restart->attributes.numbers.count("cfl") &&
+      run.settings.simulation.cfl != run.restart->attributes.numbers.at("cfl"))
+    run.restart->state.last_cfl = 0;
 
   run.days = !r.days.empty() ? parse_number("days", r.days, run_ranges::days) : run.test_case->default_days();
   if (!r.checkpoint_every.empty())
@@ -138,6 +157,12 @@ std::string run_identity(const ResolvedRun& run, const RunRequest& r) {
 // --resume: the checkpoint, if there is one, checked against this command.
 void load_checkpoint(ResolvedRun& run, const RunRequest& r) {
   if (!r.resume || !std::filesystem::exists(run.checkpoint)) return;
+  // The checkpoint is read twice, by read_restart and by the recorder's
+  // restore: the probe runs the first and reads all the rest.
+  probe_read_on_root(run.checkpoint, [&] {
+    read_restart(run.checkpoint);
+    read_every_value(run.checkpoint);
+  }, MPI_COMM_WORLD);
   RestartFile cp = read_restart(run.checkpoint);
   const auto made_by = cp.attributes.text.find("checkpoint_of");
   if (made_by == cp.attributes.text.end())

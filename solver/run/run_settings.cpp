@@ -236,7 +236,7 @@ std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, co
 }
 
 void restore_settings(RunSettings& s, const format::Attributes& a, const std::string& path,
-                      const std::map<std::string, SettingValue>& given) {
+                      const std::map<std::string, SettingValue>& given, const std::set<std::string>& may_be_smaller) {
   for (const auto& o : setting_options()) {
     if (o.attribute.empty()) continue;
     SettingValue file_value;
@@ -249,9 +249,17 @@ void restore_settings(RunSettings& s, const format::Attributes& a, const std::st
       if (it == a.numbers.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + o.attribute + "'");
       file_value = it->second;
     }
-    if (const auto g = given.find(o.name); g != given.end() && !(g->second == file_value))
-      throw std::invalid_argument("--" + o.name + " differs from the restart file's value; a restarted run keeps "
-                                  "the case and scheme of the run it continues");
+    if (const auto g = given.find(o.name); g != given.end() && !(g->second == file_value)) {
+      // A smaller value of an option in 'may_be_smaller' is the one change
+      // a restart allows (a last good state's --cfl).
+      const bool smaller = may_be_smaller.count(o.name) && !o.is_name &&
+                           std::get<double>(g->second) < std::get<double>(file_value);
+      if (!smaller)
+        throw std::invalid_argument("--" + o.name + " differs from the restart file's value; a restarted run keeps "
+                                    "the case and scheme of the run it continues" +
+                                    (may_be_smaller.count(o.name) ? std::string(" (but for a smaller --") + o.name + ")"
+                                                                  : std::string()));
+    }
     o.set(s, file_value);
   }
 }

@@ -88,10 +88,12 @@ std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, co
 
 // A restart continues the run of 'attributes': every recorded option takes
 // the file's value. An option in 'given' (name -> value) must agree with
-// it; otherwise std::invalid_argument. Throws std::runtime_error if an
+// it, or for an option named in 'may_be_smaller' be smaller than it;
+// otherwise std::invalid_argument. Throws std::runtime_error if an
 // attribute is missing.
 void restore_settings(RunSettings& s, const format::Attributes& attributes, const std::string& path,
-                      const std::map<std::string, SettingValue>& given);
+                      const std::map<std::string, SettingValue>& given,
+                      const std::set<std::string>& may_be_smaller = {});
 
 // The recorded options as run-file attributes.
 void add_settings_attributes(const RunSettings& s, format::Attributes& attributes);

@@ -21,7 +21,8 @@ import pytest
 netCDF4 = pytest.importorskip("netCDF4")
 
 LINE = re.compile(r"^sphsw: unstable: step (\d+), day ([0-9.e+-]+): particle (\d+): (.+?) = (\S+) \((.+)\); "
-                  r"the last good state \(step (\d+), day ([0-9.e+-]+)\) is in (\S+) \(usable with --restart\); "
+                  r"the last good state \(step (\d+), day ([0-9.e+-]+)\) is in (\S+) \(--restart \S+ --cfl C with C "
+                  r"below [0-9.e+-]+ continues it; the same options blow up again at the same step\); "
                   r"nothing written to (\S+)$")
 
 # The summation scheme without its viscosity: the default scheme stops at the

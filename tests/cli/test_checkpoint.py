@@ -66,7 +66,9 @@ def test_kill9_then_resume_is_bitwise(sphsw, uninterrupted, tmp_path, every):
     assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc"]  # no partial of the killed write either
     with netCDF4.Dataset(out) as ds:
         assert ds.getncattr("completed") == 1
-        assert ds.getncattr("resumed_from") == str(checkpoint)  # it did resume, not start again
+        # It did resume, not start again; the path is portable (issue 37):
+        # the file name of a path outside the source tree, as restart_from.
+        assert ds.getncattr("resumed_from") == checkpoint.name
     status, text = bitwise(uninterrupted, out)
     assert status == 0, text
 
