@@ -22,7 +22,7 @@ from sphsw_validate.__main__ import main
 from sphsw_validate.campaign import tables
 from tests import synthetic as syn
 from tests.test_convergence_any_model import DAY, reference_with_error, runs_on_its_grid
-from tests.test_report import ARTIFACTS, CHROMIUM, Page, check_resolves
+from tests.test_report import CHROMIUM, Page, check_resolves, render_in_chromium
 
 REF_ERROR = 1e-5
 
@@ -177,24 +177,5 @@ def test_renders_in_headless_chromium(made, tmp_path):
     """As the campaign report's test: the page renders, the screenshot is not blank (a
     few per cent of its pixels far from white), the sorting script ran."""
     _, out = made
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    shot = ARTIFACTS / "models_report.png"
-    shot.unlink(missing_ok=True)
-    base = [CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu",
-            "--disable-dev-shm-usage", f"--user-data-dir={tmp_path / 'profile'}",
-            "--window-size=1280,2400"]
-    url = (out / "index.html").as_uri()
-    p = subprocess.run([*base, f"--screenshot={shot}", url], capture_output=True, text=True,
-                       timeout=180)
-    assert p.returncode == 0 and shot.is_file(), p.stderr[-2000:]
-    print(f"\nmodels report screenshot: {shot}")
-    import matplotlib.image
-    img = matplotlib.image.imread(shot)
-    ink = np.mean(np.min(img[..., :3], axis=-1) < 0.6)
-    assert ink > 0.02, f"blank page? {ink:.3%} of the pixels are dark"
-    dom = subprocess.run([*base, "--virtual-time-budget=5000", "--dump-dom", url],
-                         capture_output=True, text=True, timeout=180).stdout
-    page = Page()
-    page.feed(dom)
-    check_resolves(out, page)
+    dom = render_in_chromium(out, "models_report.png", tmp_path)
     assert "ModelA" in dom and 'title="sort"' in dom, "the page or its sorting script"

@@ -78,6 +78,35 @@ def check_resolves(rep: Path, page: Page):
             assert (rep / unquote(u.path)).exists(), f"link to a missing file: {href}"
 
 
+def render_in_chromium(folder: Path, screenshot: str, tmp_path: Path) -> str:
+    """Renders folder/index.html in headless Chromium: asserts that the
+    screenshot (build/test-artifacts/SCREENSHOT) is not blank (a few per cent
+    of its pixels far from white: text, tables, maps; a blank or
+    unstyled-error page has none) and that every link and image of the DOM
+    after the scripts ran resolves; returns that DOM."""
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    shot = ARTIFACTS / screenshot
+    shot.unlink(missing_ok=True)
+    base = [CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu",
+            "--disable-dev-shm-usage", f"--user-data-dir={tmp_path / 'profile'}",
+            "--window-size=1280,2400"]
+    url = (folder / "index.html").as_uri()
+    p = subprocess.run([*base, f"--screenshot={shot}", url], capture_output=True, text=True,
+                       timeout=180)
+    assert p.returncode == 0 and shot.is_file(), p.stderr[-2000:]
+    print(f"\nscreenshot: {shot}")
+    import matplotlib.image
+    img = matplotlib.image.imread(shot)
+    ink = np.mean(np.min(img[..., :3], axis=-1) < 0.6)
+    assert ink > 0.02, f"blank page? {ink:.3%} of the pixels are dark"
+    dom = subprocess.run([*base, "--virtual-time-budget=5000", "--dump-dom", url],
+                         capture_output=True, text=True, timeout=180).stdout
+    page = Page()
+    page.feed(dom)
+    check_resolves(folder, page)
+    return dom
+
+
 def test_every_image_and_link_resolves_and_paths_are_relative(folder):
     page = Page()
     page.feed((folder / "index.html").read_text())
@@ -102,26 +131,7 @@ def test_renders_in_headless_chromium(folder, tmp_path):
     """Chromium renders the page (the DOM after the scripts ran has the tables) and the
     screenshot is not blank: a few per cent of its pixels are far from white (text,
     tables, maps; a blank or unstyled-error page has none)."""
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    shot = ARTIFACTS / "report.png"
-    shot.unlink(missing_ok=True)
-    base = [CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu",
-            "--disable-dev-shm-usage", f"--user-data-dir={tmp_path / 'profile'}",
-            "--window-size=1280,2400"]
-    url = (folder / "index.html").as_uri()
-    p = subprocess.run([*base, f"--screenshot={shot}", url], capture_output=True, text=True,
-                       timeout=180)
-    assert p.returncode == 0 and shot.is_file(), p.stderr[-2000:]
-    print(f"\nreport screenshot: {shot}")
-    import matplotlib.image
-    img = matplotlib.image.imread(shot)
-    ink = np.mean(np.min(img[..., :3], axis=-1) < 0.6)
-    assert ink > 0.02, f"blank page? {ink:.3%} of the pixels are dark"
-    dom = subprocess.run([*base, "--virtual-time-budget=5000", "--dump-dom", url],
-                         capture_output=True, text=True, timeout=180).stdout
-    page = Page()
-    page.feed(dom)
-    check_resolves(folder, page)
+    dom = render_in_chromium(folder, "report.png", tmp_path)
     assert "ERROR" in dom and "a fake crash" in dom
     assert 'title="sort"' in dom, "the sorting script did not run"
 
