@@ -9,6 +9,7 @@
 #include "solver/file_contract/field_file.hpp"
 #include "solver/file_contract/output_days.hpp"
 #include "solver/file_contract/provenance.hpp"
+#include "solver/file_contract/run_digest_option.hpp"
 #include "solver/file_contract/run_attributes.hpp"
 #include "cases/registry.hpp"
 #include "reference/spectral/coefficient_output.hpp"
@@ -333,6 +334,7 @@ int main(int argc, char** argv) {
   r->add_option("--filter-alpha", o.williams_alpha, "RAW filter alpha, in [0, 1] (1 Robert-Asselin, 0.53 Williams)");
   r->add_option("--threads", o.threads, "OpenMP threads for the transforms")->check(CLI::Range(1, 256));
   r->add_flag("--quiet,-q", o.quiet, "no progress lines");
+  format::add_run_digest_option(r);
   r->add_flag("--coefficients", o.coefficients,
               "also store the spectral coefficients of each output state (group coefficients: free surface, "
               "vorticity, Cartesian wind), so that validate synthesises the reference at any model's points");

@@ -68,3 +68,7 @@ for c in $cases; do
     *) echo "regenerate_references.sh: unknown case $c (W5, W6 or GAL)" >&2; exit 2 ;;
   esac
 done
+
+# The digests validate checks before it reads a stored reference
+# (validate/sphsw_validate/files/integrity.py): rewritten whole, as sha256sum writes them.
+(cd "$out" && sha256sum ./*.nc | sed 's| \./| |' > SHA256SUMS.partial && mv SHA256SUMS.partial SHA256SUMS)

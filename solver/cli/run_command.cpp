@@ -10,6 +10,7 @@
 #include "solver/file_contract/field_file.hpp"
 #include "solver/file_contract/output_days.hpp"
 #include "solver/file_contract/provenance.hpp"
+#include "solver/file_contract/run_digest_option.hpp"
 #include "solver/file_contract/run_attributes.hpp"
 #include "solver/base/instruction_set.hpp"
 #include "solver/run/memory_estimate.hpp"
@@ -502,6 +503,7 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
                 "Continue from OUT.checkpoint if there is one (it must be of this same command); the finished file "
                 "is bitwise the uninterrupted run's");
   sub->add_flag("--quiet,-q", r->quiet, "No progress output");
+  format::add_run_digest_option(sub);
   sub->footer("Exit status: 0 done (the run file is at --out); 2 bad input or a failed write (one line on stderr, "
               "nothing written); 3 unstable: a step failed the stability check (non-finite state, depth <= 0, a "
               "particle off the sphere, or the step's Courant number beyond 2 x --cfl); the last good state is in "

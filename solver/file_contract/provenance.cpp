@@ -59,7 +59,13 @@ Provenance::Provenance(int argc, const char* const* argv, int ranks)
   // Quoted for a POSIX shell (shell_quote.hpp): pasted, the line runs the
   // same command with the same words.
   std::vector<std::string> words;
-  for (int i = 0; i < argc; ++i) words.push_back(portable_argument(argv[i]));
+  for (int i = 0; i < argc; ++i) {
+    words.push_back(portable_argument(argv[i]));
+    // --run-digest HEX (run_digest_option.hpp): stored verbatim as run_digest
+    const std::string arg = argv[i];
+    if (arg == "--run-digest" && i + 1 < argc) run_digest_ = argv[i + 1];
+    else if (arg.rfind("--run-digest=", 0) == 0) run_digest_ = arg.substr(13);
+  }
   command_line_ = shell_join(words);
 }
 
@@ -90,6 +96,7 @@ void Provenance::add_to(Attributes& a) const {
   a.numbers["wall_seconds"] = wall_seconds();
   a.numbers["core_seconds"] = wall_seconds() * ranks_;
   a.text["command_line"] = command_line_;
+  if (!run_digest_.empty()) a.text["run_digest"] = run_digest_;
   // CF's audit trail, which nco and cdo append their own commands to.
   a.text["history"] = a.text["end_utc"] + " " + command_line_;
 }

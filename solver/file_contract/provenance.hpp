@@ -27,11 +27,14 @@ public:
   void add_to(Attributes& attributes) const;
 
   const std::string& command_line() const { return command_line_; }
+  // --run-digest HEX as given (run_digest_option.hpp), "" without it.
+  const std::string& run_digest() const { return run_digest_; }
 
 private:
   std::chrono::steady_clock::time_point start_;
   std::string start_utc_;
   std::string command_line_;
+  std::string run_digest_;
   int ranks_;
 };
 

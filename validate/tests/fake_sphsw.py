@@ -11,6 +11,15 @@ FAKE_SPHSW, e.g. `W3=crash,W2=sleep:3`:
 
 Each `run` writes its pid to $FAKE_SPHSW_PIDS/<pid> when that is set, so a
 test can check that no run outlives its campaign.
+
+`cases --json --catalog DIR` prints DIR/catalog.json when there is one (a
+test's own catalog, as --cases-dir gives it); a run reads the same file
+from $SPHSW_CATALOG_DIR and scales its depth error by the case's `[solver]
+eta` (default 1), so a catalog edit changes the result as it would the
+solver's. `run --run-digest HEX` stores HEX as the attribute run_digest,
+as sphsw does; other options (--cfl 0.4, --jitter ...) are accepted and
+scale the error by their values' digits, so 0.4 and 0.4000001 differ.
+FAKE_SPHSW_ERROR (default 1e-3) is the depth error of this "build".
 """
 
 import argparse
@@ -37,6 +46,12 @@ def entry(cid, thresholds):
 CATALOG = [entry("W2", {}), entry("W3", {"expected_failure": "a fake expected failure"})]
 
 
+def catalog(folder):
+    if folder and (Path(folder) / "catalog.json").is_file():
+        return json.loads((Path(folder) / "catalog.json").read_text())
+    return CATALOG
+
+
 def behaviour(case):
     for item in os.environ.get("FAKE_SPHSW", "").split(","):
         if "=" in item:
@@ -48,7 +63,8 @@ def behaviour(case):
 
 def main():
     if sys.argv[1:3] == ["cases", "--json"]:
-        print(json.dumps(CATALOG))
+        folder = sys.argv[4] if sys.argv[3:4] == ["--catalog"] else None
+        print(json.dumps(catalog(folder)))
         return 0
     p = argparse.ArgumentParser()
     p.add_argument("command")
@@ -59,7 +75,9 @@ def main():
     p.add_argument("--days", type=float)
     p.add_argument("--output-days")
     p.add_argument("--out")
-    a = p.parse_args()
+    p.add_argument("--variant")
+    p.add_argument("--run-digest", help="stored as the attribute run_digest")
+    a, extra = p.parse_known_args()
     how = behaviour(a.case)
     if a.command == "run":
         if os.environ.get("FAKE_SPHSW_PIDS"):
@@ -78,7 +96,15 @@ def main():
     days = [float(x) for x in a.output_days.split(",")]
     th, _ = syn.lat_lon_mesh()
     shape = (len(days),) + th.shape
-    err = 0.0 if a.command == "reference" else 1e-3
+    err = 0.0 if a.command == "reference" else float(os.environ.get("FAKE_SPHSW_ERROR", "1e-3"))
+    entry = next((c for c in catalog(os.environ.get("SPHSW_CATALOG_DIR"))
+                  if c["id"].upper() == str(a.case).upper()), {})
+    err *= float((entry.get("solver") or {}).get("eta", 1.0))
+    for w in extra:      # another option's value, digit for digit, changes the result
+        try:
+            err *= 1.0 + 1e-3 * float(w)
+        except ValueError:
+            pass
     fl = {"h": np.broadcast_to(1000 + 200 * np.cos(th) ** 2 * (1 + err * np.sin(th)),
                                shape).copy(),
           "u": np.broadcast_to(20 * np.cos(th), shape).copy(), "v": np.zeros(shape)}
@@ -86,9 +112,11 @@ def main():
     if a.command == "reference":
         syn.write(tmp, days, fl, attrs={"case": a.case, "alpha": a.alpha})
     else:
-        syn.write(tmp, days, fl,
-                  attrs=syn.run_attrs(case=a.case, alpha=a.alpha, resolution=f"N{a.particles}",
-                                      run_days=a.days, completed=1, ranks=1),
+        attrs = syn.run_attrs(case=a.case, alpha=a.alpha, resolution=f"N{a.particles}",
+                              run_days=a.days, completed=1, ranks=1)
+        if a.run_digest:
+            attrs["run_digest"] = a.run_digest
+        syn.write(tmp, days, fl, attrs=attrs,
                   diag=syn.diagnostics(days=days[-1], h_min=1000, h_max=1200))
     os.replace(tmp, a.out)
     return 0

@@ -329,3 +329,42 @@ def test_bad_input(repo):
     assert rc == 2 and "unknown case(s) W7" in err
     rc, out, err = compare(r, revs["v1"], revs["better"], "--tier", "huge")
     assert rc == 2 and "unknown tier 'huge'" in err
+
+
+def test_a_branch_named_like_a_folder_is_refused(repo):
+    """Issue 37, defect 8: `docs` is a branch and a folder of the checkout. It was
+    read as the folder, i.e. the working tree (HEAD against itself, exit 0); now
+    the ambiguity is exit 2 asking for ./docs or refs/heads/docs, and
+    refs/heads/docs is the branch."""
+    r, revs = repo
+    sh(r, "git", "branch", "-f", "docs", revs["v1"])
+    (r / "docs").mkdir(exist_ok=True)
+    (r / "docs" / "notes.md").write_text("notes\n")     # docs/ changes nothing built
+    try:
+        rc, out, err = compare(r, "docs", revs["better"])
+        assert rc == 2 and out == "", out + err
+        assert "'docs' is both a git revision" in err and "./docs" in err \
+            and "refs/heads/docs" in err, err
+        rc, res, _ = run_json(r, "refs/heads/docs", revs["better"])
+        assert rc == 0 and res["base"]["commit"] == revs["v1"]
+        assert res["runs"][0]["class"] == "improved"
+    finally:
+        shutil.rmtree(r / "docs")
+        sh(r, "git", "branch", "-D", "docs")
+
+
+def test_baselines_with_no_run_in_common_are_not_a_pass(repo):
+    """Issue 37, defect 8: two stored baselines that share no run (other
+    resolutions) compared nothing and said PASS; now exit 2 with the reason."""
+    r, revs = repo
+    rc, res, _ = run_json(r, revs["v1"], revs["better"])
+    m = json.loads(Path(res["base"]["metrics"]).read_text())
+    a, b = r.parent / "a-metrics.json", r.parent / "b-metrics.json"
+    a.write_text(json.dumps(m))
+    for row in m["runs"]:
+        row["resolution"], row["n"] = "N2562", 2562
+    b.write_text(json.dumps(m))
+    rc, out, err = compare(r, str(a), str(b))
+    assert rc == 2, out + err
+    assert "no run in common: nothing was compared" in out, out
+    assert "removed" in out and "new" in out

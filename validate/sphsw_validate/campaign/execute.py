@@ -4,14 +4,28 @@ Runner.run(run) starts `sphsw run` (under an MPI launcher with --ranks R >
 1) or `sphsw-spectral run` in the run's folder and records what happened:
 
     run.nc      the run file (both programs write it atomically)
-    run.json    the command, exit status, wall seconds measured here
+    run.json    the command, its run digest, exit status, wall seconds
+                measured here, and the sha256 of the run.nc it wrote
     run.log     the program's stdout and stderr
 
-A run whose run.nc exists and whose run.json records the same command and
-exit status 0 is reused (--force reruns it), so a killed campaign resumes
-where it stopped. Analytic references are made once per variant and run
-length with `sphsw reference` (reference_<days>d.nc next to the variant's
-run folders).
+A run is reused by content, not by name (issue 37): its run digest is the
+sha256 of everything that determines its result, namely the program's own
+content (sha256 of the sphsw / sphsw-spectral executable), the case as the
+solver reads it (its `sphsw cases --json` entry, after --cases-dir), and
+every word of its command line (numbers with all their digits; the --out
+path as its file name). The digest goes to the program (`--run-digest
+HEX`, stored as the run file's attribute run_digest) and into run.json. A
+folder whose run.json records the same digest, exit status 0 and the
+sha256 of the run.nc that is there is reused (--force reruns it); one of
+other inputs (another digest, or none) is not overwritten: it is moved
+aside to <folder>@<its digest12> (or @undigested-N), and a folder moved
+aside earlier whose digest is this run's is moved back and reused. A run.nc
+that is not the file its run wrote (another sha256) is not reused but
+reported (ERROR, "changed since its run wrote it"). Analytic references are
+made with `sphsw reference` per variant, named by their own digest
+(reference_<days>d-<digest12>.nc next to the variant's run folders, with a
+.json recording its digest and sha256), so a reference of other output
+days, another catalog or another solver is another file.
 """
 
 from __future__ import annotations
@@ -29,7 +43,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ValidationError
-from .planned_run import Run, days_csv, fmt_days, variant_args
+from ..files import integrity
+from .planned_run import Run, days_csv, exact, fmt_days, variant_args
 
 # --ranks R > 1: SPH runs are started as `<launcher> -n R sphsw run ...`.
 MPI_LAUNCHERS = ("mpirun", "mpiexec")
@@ -194,7 +209,7 @@ CHECKPOINT_PARTICLE_DAYS = 40962 * 10
 def checkpoint_args(r: Run) -> list[str]:
     if r.method != "sph" or r.n * r.days < CHECKPOINT_PARTICLE_DAYS:
         return []
-    return ["--checkpoint-every", f"{r.days / 10:g}", "--resume"]
+    return ["--checkpoint-every", exact(r.days / 10), "--resume"]
 
 
 class Runner:
@@ -212,12 +227,16 @@ class Runner:
         self.ref_locks: dict[str, threading.Lock] = {}
         self.made: set[str] = set()   # references made by this campaign (--force: once)
         self.children = Children()
+        self.digest_options: dict[str, bool] = {}
+
+    def program(self, r: Run) -> Path:
+        return self.sphsw if r.method == "sph" else self.spectral
 
     def command(self, r: Run, out: Path) -> list[str]:
         # The solver applies the catalog's [solver] settings itself.
         if r.method == "sph":
             cmd = [str(self.sphsw), "run", "-q", "--case", r.case, *variant_args(r.variant),
-                   "--particles", str(r.n), "--days", f"{r.days:g}",
+                   "--particles", str(r.n), "--days", exact(r.days),
                    "--output-days", days_csv(r.output_days), "--out", str(out),
                    *r.extra_args, *checkpoint_args(r)]
             if self.ranks > 1:
@@ -225,8 +244,42 @@ class Runner:
             return cmd
         return [str(self.spectral), "run", "-q", "--threads", "1", "--case", r.case,
                 *variant_args(r.variant), "--truncation", str(r.n),
-                "--days", f"{r.days:g}", "--output-days", days_csv(r.output_days),
+                "--days", exact(r.days), "--output-days", days_csv(r.output_days),
                 "--out", str(out)]
+
+    def takes_run_digest(self, program: Path) -> bool:
+        """Whether `program run` has --run-digest (a solver older than issue 37
+        has not: validate compare runs old revisions); asked once per program."""
+        key = str(program)
+        with self.lock:
+            if key in self.digest_options:
+                return self.digest_options[key]
+        try:
+            p = subprocess.run([key, "run", "--help"], capture_output=True, text=True,
+                               timeout=60, env=self.env())
+            ok = "--run-digest" in p.stdout + p.stderr
+        except (OSError, subprocess.SubprocessError):
+            ok = False
+        with self.lock:
+            self.digest_options[key] = ok
+        return ok
+
+    def run_digest(self, r: Run, cmd: list[str], program: Path) -> tuple[str, dict]:
+        """(the run digest, what it is made of): the program's content, the case's
+        catalog entry as the solver read it, every word of the command (the
+        program's path and the --out path left out: the content and the folder
+        stand for them)."""
+        words = []
+        for i, w in enumerate(cmd):
+            if w == str(program):
+                w = "<program>"
+            elif i > 0 and cmd[i - 1] in ("--out", "-o"):
+                w = Path(w).name
+            words.append(w)
+        case = {k: v for k, v in r.catalog.items() if k != "file"}
+        inputs = {"program_sha256": integrity.program_sha256(program),
+                  "case_sha256": integrity.digest_of(case), "arguments": words}
+        return integrity.digest_of(inputs), inputs
 
     def env(self) -> dict:
         env = run_env()
@@ -236,20 +289,31 @@ class Runner:
 
     def run(self, r: Run) -> dict:
         """Run (or reuse) one run; returns the run record (run.json)."""
+        program = self.program(r)
+        cmd = self.command(r, r.run_file)
+        digest, inputs = self.run_digest(r, cmd, program)
+        in_file = self.takes_run_digest(program)
+        if in_file:
+            cmd = [*cmd, "--run-digest", digest]
+        key = shlex.join(cmd)
+        with self.lock:   # folders of other inputs moved aside, one matching moved back
+            rec = self.claim(r.folder, digest)
+        if rec is not None and not self.force and rec.get("exit_status") == 0 \
+                and r.run_file.exists():
+            rec["reused"] = True
+            try:
+                sha = integrity.sha256_file(r.run_file)
+            except OSError as e:
+                sha = f"unreadable ({e})"
+            if sha != rec.get("run_file_sha256"):
+                rec["changed"] = (f"{r.run_file} is not the file its run wrote: its sha256 "
+                                  f"{sha[:16]}... differs from the {str(rec.get('run_file_sha256'))[:16]}"
+                                  f"... in run.json (corrupt or replaced; --force reruns it)")
+            return rec
         r.folder.mkdir(parents=True, exist_ok=True)
         record_path = r.folder / "run.json"
         # Both programs write their file atomically (a temporary name, then
         # renamed), with the attributes completed and run_days.
-        cmd = self.command(r, r.run_file)
-        key = shlex.join(cmd)
-        if not self.force and r.run_file.exists() and record_path.exists():
-            try:
-                rec = json.loads(record_path.read_text())
-                if rec.get("command") == key and rec.get("exit_status") == 0:
-                    rec["reused"] = True
-                    return rec
-            except (OSError, ValueError):
-                pass
         if r.run_file.exists():
             r.run_file.unlink()
         self.log(f"  run   {r.label}")
@@ -261,42 +325,99 @@ class Runner:
         except OSError:
             status = 127
         wall = time.monotonic() - t0
-        rec = {"command": key, "exit_status": status, "wall_seconds_measured": wall,
+        rec = {"command": key, "run_digest": digest, "run_digest_in_file": in_file,
+               "inputs": inputs, "exit_status": status, "wall_seconds_measured": wall,
                "start_utc": start, "end_utc": utc_now(), "reused": False}
         if status == 0 and not r.run_file.exists():
             rec["exit_status"] = -1
             rec["error"] = "exit status 0 but no run file"
-        if rec["exit_status"] != 0:
+        if rec["exit_status"] == 0:
+            rec["run_file_sha256"] = integrity.sha256_file(r.run_file)
+        else:
             text = (r.folder / "run.log").read_text(errors="replace")
             rec["error"] = rec.get("error") or f"exit status {status}: {failure_lines(text)}"
         write_json_atomic(record_path, rec)
         return rec
 
+    def claim(self, folder: Path, digest: str) -> dict | None:
+        """The run record of `folder` when it holds a run of this digest (None
+        otherwise); a folder of other inputs is moved aside first, and one moved
+        aside earlier with this digest is moved back."""
+        rec = read_record(folder)
+        if rec is not None and rec.get("run_digest") == digest:
+            return rec
+        if folder.exists() and any(folder.iterdir()):
+            old = rec.get("run_digest") if rec else None
+            tag = old[:12] if isinstance(old, str) and old else "undigested"
+            aside = folder.with_name(f"{folder.name}@{tag}")
+            k = 1
+            while aside.exists():
+                k += 1
+                aside = folder.with_name(f"{folder.name}@{tag}-{k}")
+            os.replace(folder, aside)
+            self.log(f"  kept  {folder.name} of other inputs as {aside.name}")
+        back = folder.with_name(f"{folder.name}@{digest[:12]}")
+        rec = read_record(back)
+        if rec is not None and rec.get("run_digest") == digest:
+            if folder.exists():
+                folder.rmdir()
+            os.replace(back, folder)
+            return rec
+        return None
+
     def analytic_reference(self, r: Run) -> Path:
-        """The analytic reference at r's output days (made once per variant and days)."""
-        path = r.folder.parent / f"reference_{fmt_days(r.days)}d.nc"
+        """The analytic reference at r's output days: one file per digest of its
+        inputs (the solver's content, the case's catalog entry, the command), made
+        once; remade when its file is not the one made (another sha256)."""
+        base = f"reference_{fmt_days(r.days)}d"
+        cmd = [str(self.sphsw), "reference", "--case", r.case, *variant_args(r.variant),
+               "--output-days", days_csv(r.output_days)]
+        case = {k: v for k, v in r.catalog.items() if k != "file"}
+        inputs = {"program_sha256": integrity.program_sha256(self.sphsw),
+                  "case_sha256": integrity.digest_of(case), "arguments": ["<program>", *cmd[1:]]}
+        digest = integrity.digest_of(inputs)
+        path = r.folder.parent / f"{base}-{digest[:12]}.nc"
+        side = path.with_suffix(".json")
         with self.lock:
             lock = self.ref_locks.setdefault(str(path), threading.Lock())
         with lock:
             if path.exists() and not self.force_ref(path):
-                return path
-            cmd = [str(self.sphsw), "reference", "--case", r.case, *variant_args(r.variant),
-                   "--output-days", days_csv(r.output_days), "--out", str(path)]
+                try:
+                    kept = json.loads(side.read_text())
+                    if kept.get("digest") == digest and \
+                            kept.get("sha256") == integrity.sha256_file(path):
+                        return path
+                except (OSError, ValueError, AttributeError):
+                    pass
+                self.log(f"  remake {path.name}: not the file made for these inputs")
             err = path.with_name(path.name + ".log")
+            side.unlink(missing_ok=True)
             try:
                 with open(err, "w") as logf:
-                    status = self.children.run(cmd, stdout=subprocess.DEVNULL, stderr=logf,
+                    status = self.children.run([*cmd, "--out", str(path)],
+                                               stdout=subprocess.DEVNULL, stderr=logf,
                                                env=self.env())
                 text = err.read_text(errors="replace").strip()
             finally:
                 err.unlink(missing_ok=True)
             if status != 0 or not path.exists():
                 raise ValidationError(f"sphsw reference failed (exit status {status}): {text}")
+            write_json_atomic(side, {"digest": digest, "inputs": inputs,
+                                     "command": shlex.join([*cmd, "--out", str(path)]),
+                                     "sha256": integrity.sha256_file(path)})
             self.made.add(str(path))
             return path
 
     def force_ref(self, path: Path) -> bool:
         return self.force and str(path) not in self.made
+
+
+def read_record(folder: Path) -> dict | None:
+    try:
+        rec = json.loads((folder / "run.json").read_text())
+        return rec if isinstance(rec, dict) else None
+    except (OSError, ValueError):
+        return None
 
 
 def utc_now() -> str:

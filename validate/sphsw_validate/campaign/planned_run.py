@@ -53,12 +53,21 @@ class Run:
         return self.n ** 1.5 * self.days
 
 
+def exact(x: float) -> str:
+    """A number as a program's argument or a folder name: the short form
+    (`:g`, 0.5, 12) when it reads back as the same double, else every digit
+    (repr: 0.4000001 stays 0.4000001, never 0.4; issue 37)."""
+    x = float(x)
+    s = f"{x:g}"
+    return s if float(s) == x else repr(x)
+
+
 def fmt_days(d: float) -> str:
-    return f"{d:g}"
+    return exact(d)
 
 
 def days_csv(days) -> str:
-    return ",".join(f"{d:g}" for d in days)
+    return ",".join(exact(d) for d in days)
 
 
 def variant_slug(v: dict) -> str:

@@ -29,7 +29,7 @@ import re
 from pathlib import Path
 
 from ..errors import ValidationError
-from .planned_run import DAYS_TOL, Run, fmt_days, output_days_for, variant_slug
+from .planned_run import DAYS_TOL, Run, exact, fmt_days, output_days_for, variant_slug
 
 
 def option_args(options: dict) -> list[str]:
@@ -38,7 +38,8 @@ def option_args(options: dict) -> list[str]:
         if not re.fullmatch(r"[a-z][a-z0-9-]*", k):
             raise ValidationError(f"tiers.toml: solver option {k!r} is not an option name "
                                   f"(e.g. particle-set, jitter)")
-        args += [f"--{k}", v if isinstance(v, str) else f"{v:g}" if isinstance(v, float) else str(v)]
+        # every digit of a number (0.4000001 is not 0.4: issue 37)
+        args += [f"--{k}", v if isinstance(v, str) else exact(v) if isinstance(v, float) else str(v)]
     return args
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..constants import TIME_TOL_DAYS
 from ..errors import ValidationError
-from ..files import reference
+from ..files import integrity, isolated, reference
 from ..metrics import score
 from ..metrics.verdict import SCORED_KEYS
 from .planned_run import DAYS_TOL, Run, days_csv
@@ -74,6 +74,12 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
         row["reasons"].append(f"failed to run: {rec.get('error', 'unknown error')}")
         return finish_status(row, xfail)
     row["extra_args"] = list(r.extra_args)
+    row["run_digest"] = rec.get("run_digest")
+    row["run_file_sha256"] = rec.get("run_file_sha256")
+    if rec.get("changed"):
+        row.update(status="ERROR", verdict=None)
+        row["reasons"].append(f"not scored: {rec['changed']}")
+        return finish_status(row, xfail)
     try:
         if r.reference_run is not None:
             # a group's own spectral run over the same days (run_groups.py)
@@ -84,24 +90,43 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
         elif r.reference_kind == "analytic":
             ref = runner.analytic_reference(r)
         else:
-            ref = reference.find({"case": r.case, **row["variant_parameters"]}, reference_dir,
-                                 run_days=r.output_days)
-        header = reference._header(Path(ref))
-        missing = [d for d in r.output_days
-                   if header is None or not any(abs(d - t) <= TIME_TOL_DAYS for t in header[1])]
-        if missing:
-            raise ValidationError(f"reference {ref} has no output at day(s) "
-                                  f"{days_csv(missing)}")
+            ref = None
     except ValidationError as e:
-        row.update(status="NOREF", verdict=None)
-        row["notes"].append(f"not scored: {e}")
-        cost_only(row, r)
-        return finish_status(row, xfail)
+        return not_scored(row, r, xfail, str(e))
+    if ref is None:
+        # the stored reference, found in a child too: its candidates' headers are read
+        try:
+            ref = isolated.call(_find_stored, r.case, row["variant_parameters"],
+                                r.variant.get("name") if r.variant.get("parameters") else None,
+                                str(reference_dir), list(r.output_days),
+                                _parameter_names(r.catalog),
+                                files=sorted(Path(reference_dir).rglob(f"{r.case}*.nc"))
+                                if Path(reference_dir).is_dir() else [])
+        except ValidationError as e:
+            return not_scored(row, r, xfail, str(e))
+    # Every netCDF file is read in a child process: a corrupt file that stops
+    # the HDF5 library (SIGABRT, SIGSEGV) is this run's ERROR, not the
+    # campaign's end (issue 37, defect 9; files/isolated.py).
     try:
-        s = score.jsonable(score.score(r.run_file, ref))
+        got = isolated.call(_find_and_score, r.case, row["variant_parameters"],
+                            r.variant.get("name") if r.variant.get("parameters") else None,
+                            str(r.run_file), None if ref is None else str(ref),
+                            str(reference_dir), list(r.output_days),
+                            files=[r.run_file, ref])
     except ValidationError as e:
         row.update(status="ERROR", verdict=None)
         row["reasons"].append(f"failed to score: {e}")
+        return finish_status(row, xfail)
+    row["reference_sha256"] = got.get("reference_sha256")
+    if got["kind"] == "noref":
+        row.update(got.get("cost") or {})
+        return not_scored(row, r, xfail, got["why"])
+    s = got["score"]
+    stored = (s.get("provenance") or {}).get("run_digest")
+    if rec.get("run_digest_in_file") and stored != rec.get("run_digest"):
+        row.update(status="ERROR", verdict=None)
+        row["reasons"].append(f"not scored: {r.run_file} records run_digest {stored!r}, not this "
+                              f"run's {rec.get('run_digest')}: it is not the result of these inputs")
         return finish_status(row, xfail)
     for k in SCORED_KEYS:
         row[k] = s.get(k)
@@ -128,16 +153,64 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
     return finish_status(row, xfail)
 
 
-def cost_only(row: dict, r: Run) -> None:
+def not_scored(row: dict, r: Run, xfail: str | None, why: str) -> dict:
+    """A run with nothing scored is an ERROR with the reason, never a PASS
+    (issue 37: it was NOREF, which a campaign counted as passing)."""
+    row.update(status="ERROR", verdict=None)
+    row["reasons"].append(f"not scored: {why}")
+    return finish_status(row, xfail)
+
+
+def cost_of(run_file: str) -> dict:
+    """The cost and provenance attributes of a run file (in the child)."""
+    out = {}
     try:
         import netCDF4
-        with netCDF4.Dataset(r.run_file) as d:
+        with netCDF4.Dataset(run_file) as d:
             for k in ("wall_seconds", "core_seconds", "steps"):
-                row[k] = float(d.getncattr(k)) if k in d.ncattrs() else None
-            row["provenance"] = {k: score.jsonable(d.getncattr(k))
+                out[k] = float(d.getncattr(k)) if k in d.ncattrs() else None
+            out["provenance"] = {k: score.jsonable(d.getncattr(k))
                                  for k in score.PROVENANCE_KEYS if k in d.ncattrs()}
-    except OSError:
+    except (OSError, RuntimeError, ValueError, TypeError):
         pass
+    return out
+
+
+def _parameter_names(entry: dict) -> list[str]:
+    names = set((entry.get("parameters") or {}).keys())
+    for v in entry.get("variants", []):
+        names |= set((v.get("parameters") or {}).keys())
+    return sorted(names)
+
+
+def _find_stored(case: str, parameters: dict, variant: str | None, reference_dir: str,
+                 output_days: list[float], names: list[str]) -> str:
+    """In a child process: the run's stored reference (case, variant, parameters)."""
+    return str(reference.find({"case": case, **parameters,
+                               **({"variant": variant} if variant else {})},
+                              reference_dir, run_days=output_days, parameters=names))
+
+
+def _find_and_score(case: str, parameters: dict, variant: str | None, run_file: str,
+                    ref: str, reference_dir: str, output_days: list[float]) -> dict:
+    """In a child process (files/isolated.py): the check that the reference
+    covers the output days, and the score; {"kind": "noref", "why"} or
+    {"kind": "scored", "score", "reference_sha256"}."""
+    try:
+        header = reference._header(Path(ref))
+        if header is None:
+            raise ValidationError(f"reference {ref} is not a readable netCDF file")
+        missing = [d for d in output_days
+                   if not any(abs(d - t) <= TIME_TOL_DAYS for t in header[1])]
+        if missing:
+            raise ValidationError(f"reference {ref} has no output at day(s) "
+                                  f"{days_csv(missing)}")
+    except ValidationError as e:
+        return {"kind": "noref", "why": str(e), "cost": cost_of(run_file)}
+    s = score.jsonable(score.score(run_file, ref))
+    return {"kind": "scored", "score": s,
+            "reference_sha256": s.get("reference_sha256")
+            or (integrity.sha256_file(ref) if Path(ref).is_file() else None)}
 
 
 def finish_status(row: dict, xfail: str | None) -> dict:

@@ -311,6 +311,7 @@ def core_seconds(r: dict | None) -> float | None:
 class Comparison:
     runs: list[RunComparison]
     tolerance: Tolerance          # the default; a run may have the catalog's wider one
+    side_failed: bool = False     # a side did not build: its runs are `failed`, exit 1
 
     def counts(self) -> dict[str, int]:
         out = {c: 0 for c in CLASSES}
@@ -323,7 +324,17 @@ class Comparison:
         return [r for r in self.runs if r.cls in FAILING_CLASSES]
 
     @property
+    def in_common(self) -> int:
+        """Runs both sides have: with none, nothing was compared."""
+        return sum(1 for r in self.runs if r.base is not None and r.head is not None)
+
+    @property
     def exit_status(self) -> int:
+        """1 when a run regressed or failed; 2 when the sides have no run in
+        common (nothing was compared: two baselines of other cases or tiers;
+        issue 37, defect 8: it was PASS)."""
+        if not self.in_common and not self.side_failed:
+            return 2
         return 1 if self.failing else 0
 
     def total_core_seconds(self) -> dict:

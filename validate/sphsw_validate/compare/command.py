@@ -191,6 +191,7 @@ def classify_runs(base: Side, head: Side, ruler: Ruler | None) -> classify.Compa
                                   ruler.catalog if ruler else read_catalog(ROOT),
                                   [m["runs"] for m in base.repeats],
                                   [m["runs"] for m in head.repeats])
+    comparison.side_failed = bool(base.error or head.error)
     for rc in comparison.runs:
         for s in (base, head):
             if s.error:

@@ -66,6 +66,7 @@ def result(comparison: classify.Comparison, base, head, ruler, tier, cases, repe
         "overall": {
             "result": "FAIL" if status else "PASS", "exit_status": status, "counts": counts,
             "summary": summary_line(counts, status),
+            "runs_in_common": comparison.in_common,
             "core_seconds": comparison.total_core_seconds(),
             "speed_flags": {f: sum(1 for r in comparison.runs if r.speed and r.speed.flag == f)
                             for f in ("slower", "faster")},
@@ -84,6 +85,10 @@ def result(comparison: classify.Comparison, base, head, ruler, tier, cases, repe
 
 def summary_line(counts: dict, status: int) -> str:
     total = sum(counts.values())
+    if status == 2:
+        return (f"FAIL (no run in common: nothing was compared): BASE and HEAD share none of "
+                f"their {total} runs (case, variant, method, resolution, days); compare "
+                f"campaigns of the same tier and cases")
     parts = ", ".join(f"{counts[c]} {c}" for c in classify.CLASSES if counts.get(c))
     verdict = "FAIL" if status else "PASS"
     bad = [c for c in classify.FAILING_CLASSES if counts.get(c)]

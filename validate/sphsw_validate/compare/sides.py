@@ -62,8 +62,24 @@ def load_metrics(path: Path) -> dict:
     return metrics_paths.resolve(m, path.parent, search)
 
 
+def explicit_path(spec: str) -> bool:
+    """A spec written as a path: '.', '..', './docs', '../x', '/abs', '~/x', 'docs/'."""
+    return spec in (".", "..") or spec.startswith(("./", "../", "/", "~")) or spec.endswith("/")
+
+
 def parse_side(spec: str, role: str, repo: Path | None, cache: Path) -> Side:
-    p = Path(spec)
+    """A git revision first (issue 37, defect 8): a name that is both a revision
+    and a file or folder (a branch `docs` beside the folder docs/) is refused,
+    asking for `./docs` (the path) or `refs/heads/docs` (the branch); a spec
+    written as a path (explicit_path) is a path."""
+    p = Path(spec).expanduser()
+    if repo is not None and not explicit_path(spec) and (p.is_file() or p.is_dir()):
+        commit = git.resolve(repo, spec)
+        if commit is not None:
+            kind = "folder" if p.is_dir() else "file"
+            raise ValidationError(
+                f"{spec!r} is both a git revision ({commit[:12]}) and a {kind} here: give "
+                f"./{spec} for the {kind} or refs/heads/{spec} (or its sha) for the revision")
     if p.is_file():
         s = Side(role, spec, "baseline", metrics_path=p.resolve())
         s.metrics = load_metrics(p)

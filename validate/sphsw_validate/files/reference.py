@@ -15,10 +15,16 @@ of each candidate (headers only are read):
     if a candidate lacks the attribute but its name carries it
     (`_alpha<value>`, `_perturbed<0|1>`), the name is used, to the
     precision it is printed with;
+  - the variant's name, `variant` (written only for a variant of other
+    case parameters, such as W2's "u0 doubled"), equal to the run's: the
+    default variant (no `variant`) never matches a named variant's file;
+  - every case parameter both files record (`parameters` of the run, or the
+    catalog names the caller gives, e.g. u0, gh0) equal, to 1e-12 relative;
   - `method` not 'sph' (a solver run is not a reference);
-  - if several remain, those whose output times cover the run's.
+  - if several remain, those whose output times cover the run's (times
+    decoded with their units and date, files/times.py).
 Exactly one must remain; none or several is a ValidationError naming what
-was searched, and the user passes --reference.
+was searched and what each candidate is, and the user passes --reference.
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ from pathlib import Path
 from ..constants import TIME_TOL_DAYS
 from ..errors import ValidationError
 from ..locations import reference_dir
+from . import times
 
 try:
     import netCDF4
@@ -83,16 +90,46 @@ def _same(run_value, ref_value, name_value, key: str) -> bool:
     return want == 0.0
 
 
+# A case parameter recorded by both files agrees to rounding (both are the
+# catalog's double, or its text round trip); variants differ by O(1).
+PARAMETER_RTOL = 1e-12
+
+
 def _header(path: Path) -> tuple[dict, list[float]] | None:
+    """(global attributes, output days since the case's start) of a field file;
+    the days decoded from the time's units and date as fields.read does
+    (times.py: 'seconds since 2000-01-04' is three days after the start)."""
     try:
         with netCDF4.Dataset(path, "r") as ds:
             attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
             days = []
             if "time" in ds.variables:
-                days = [float(t) / 86400.0 for t in ds["time"][:]]
+                tv = ds["time"]
+                seconds, _ = times.seconds_since_start(
+                    [float(t) for t in tv[:]], str(getattr(tv, "units", "seconds")),
+                    getattr(tv, "calendar", None), str(path))
+                days = [float(t) / 86400.0 for t in seconds]
             return attrs, days
-    except (OSError, RuntimeError, ValueError):
+    except (OSError, RuntimeError, ValueError, TypeError, KeyError, IndexError,
+            UnicodeDecodeError, ValidationError):
         return None
+
+
+def _variant_name(attrs: dict) -> str:
+    return str(attrs.get("variant", "") or "").strip()
+
+
+def _parameters_agree(run_attrs: dict, attrs: dict, names) -> str | None:
+    """The first case parameter (of names) the two files record differently."""
+    for k in names:
+        if k in VARIANT_PARAMETERS or k not in run_attrs or k not in attrs:
+            continue
+        a, b = _number(run_attrs[k]), _number(attrs[k])
+        if a is None or b is None:
+            continue
+        if abs(a - b) > PARAMETER_RTOL * max(abs(a), abs(b)):
+            return f"{k}={b:g}"
+    return None
 
 
 def describe(run_attrs: dict) -> str:
@@ -100,12 +137,31 @@ def describe(run_attrs: dict) -> str:
     for key in VARIANT_PARAMETERS:
         if key in run_attrs:
             parts.append(f"{key}={run_attrs[key]}")
+    parts.append(f"variant {_variant_name(run_attrs)!r}" if _variant_name(run_attrs)
+                 else "(default variant)")
+    return " ".join(parts)
+
+
+def _parameter_names(run_attrs: dict, parameters) -> list[str]:
+    if parameters is not None:
+        return [str(p) for p in parameters]
+    text = run_attrs.get("parameters")
+    if isinstance(text, str):
+        return [w.strip() for w in text.replace(",", " ").split() if w.strip()]
+    return []
+
+
+def _what(attrs: dict) -> str:
+    parts = [f"{k}={attrs[k]}" for k in VARIANT_PARAMETERS if k in attrs]
+    parts.append(f"variant {_variant_name(attrs)!r}" if _variant_name(attrs) else "the default variant")
     return " ".join(parts)
 
 
 def find(run_attrs: dict, root: str | os.PathLike | None = None,
-         run_days=None, exclude: str | os.PathLike | None = None) -> Path:
-    """Path of the one stored reference for a run with these global attributes."""
+         run_days=None, exclude: str | os.PathLike | None = None, parameters=None) -> Path:
+    """Path of the one stored reference for a run with these global attributes
+    (parameters: the case's parameter names to compare, default the run's
+    `parameters` attribute when it has one)."""
     case = str(run_attrs.get("case", "")).strip()
     if not case:
         raise ValidationError("run has no 'case' attribute, so its reference cannot be found; "
@@ -118,31 +174,40 @@ def find(run_attrs: dict, root: str | os.PathLike | None = None,
     candidates = sorted(p for p in root.rglob("*.nc")
                         if name.match(p.stem) and ".partial." not in p.name
                         and (excluded is None or p.resolve() != excluded))
-    matches = []
+    matches, unreadable = [], []
     for path in candidates:
         header = _header(path)
         if header is None:
+            unreadable.append(str(path))
             continue
         attrs, days = header
         if str(attrs.get("case", "")).strip().upper() != case.upper():
             continue
         if str(attrs.get("method", "")).strip().lower() == "sph":
             continue
+        if _variant_name(attrs) != _variant_name(run_attrs):
+            continue
+        if _parameters_agree(run_attrs, attrs, _parameter_names(run_attrs, parameters)):
+            continue
         if all(_same(run_attrs.get(k), attrs.get(k), _from_name(path.stem, k), k)
                for k in VARIANT_PARAMETERS):
-            matches.append((path, days))
+            matches.append((path, days, attrs))
     if len(matches) > 1 and run_days is not None:
-        covering = [(p, d) for p, d in matches
+        covering = [(p, d, a) for p, d, a in matches
                     if all(any(abs(t - r) <= TIME_TOL_DAYS for r in d) for t in run_days)]
         if covering:
             matches = covering
     if not matches:
         looked = f"{len(candidates)} file(s) named {case}*.nc" if candidates else f"no {case}*.nc"
-        raise ValidationError(f"no reference for {describe(run_attrs)} under {root} ({looked}); "
-                              f"give --reference")
+        bad = (f"; {', '.join(unreadable)} {'is' if len(unreadable) == 1 else 'are'} corrupt "
+               f"or unreadable" if unreadable else "")
+        raise ValidationError(f"no reference for {describe(run_attrs)} under {root} ({looked}"
+                              f"{bad}); give --reference")
     if len(matches) > 1:
-        raise ValidationError(f"several references for {describe(run_attrs)} under {root}: "
-                              f"{', '.join(str(p) for p, _ in matches)}; give --reference")
+        raise ValidationError(f"several references for {describe(run_attrs)} under {root}, "
+                              f"each of the same case, variant and parameters, so none is "
+                              f"chosen: {', '.join(f'{p} ({_what(a)})' for p, _, a in matches)}; "
+                              f"give --reference")
     return matches[0][0]
 
 

@@ -18,6 +18,7 @@ that a caller can fall back.
 from __future__ import annotations
 
 import json
+import shlex
 import subprocess
 import tempfile
 from pathlib import Path
@@ -58,14 +59,15 @@ def case_arguments(case: dict) -> list[str]:
 
 
 def describe(case: dict) -> str:
-    return "sphsw reference " + " ".join(case_arguments(case))
+    # a command as written into metrics.json: shell-quoted ('u0 doubled'), floats exact
+    return "sphsw reference " + shlex.join(case_arguments(case))
 
 
 def _run(args: list[str]) -> None:
     p = subprocess.run([str(_sphsw()), *args], capture_output=True, text=True)
     if p.returncode != 0:
         line = (p.stderr.strip().splitlines() or [f"exit status {p.returncode}"])[-1]
-        raise ValidationError(f"sphsw {' '.join(args)}: {line}")
+        raise ValidationError(f"sphsw {shlex.join(args)}: {line}")
 
 
 def _evaluate(case: dict, lat: np.ndarray, lon: np.ndarray, days) -> dict:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..constants import TIME_TOL_DAYS
 from ..errors import ValidationError
-from ..files import fields, reference, solver
+from ..files import fields, isolated, reference, solver
 from . import convergence, score, uncertainty
 
 EXIT_PASS, EXIT_FAIL = 0, 1
@@ -124,11 +124,17 @@ def catalog_or_none() -> list | None:
         return None   # no solver: the catalog's thresholds are not judged (the JSON says so)
 
 
+def _scored(*args, **kw) -> dict:
+    return score.jsonable(score.score(*args, **kw))
+
+
 def score_main(a) -> int:
     names = fields.parse_names(a.var) or None
-    result = score.jsonable(score.score(a.run, a.reference, a.time_days, a.reference_dir, names,
-                                        case=_case(a), start_date=a.start_date,
-                                        catalog=catalog_or_none()))
+    # read in a child process: a file that stops the HDF5 library (SIGABRT) is
+    # "corrupt or unreadable", exit 2 (issue 37, defect 9: files/isolated.py)
+    result = isolated.call(_scored, a.run, a.reference, a.time_days, a.reference_dir, names,
+                           case=_case(a), start_date=a.start_date, catalog=catalog_or_none(),
+                           files=[a.run, a.reference])
     print(json.dumps(result, indent=a.indent, allow_nan=False))
     return EXIT_PASS if result["verdict"] == "PASS" else EXIT_FAIL
 
@@ -144,8 +150,10 @@ def convergence_main(a) -> int:
     case_opts, catalog = _case(a), None
     results = []
     for k, path in enumerate(a.runs):
-        r = score.score(path, a.reference, a.time_days, a.reference_dir, names, case=case_opts,
-                        start_date=a.start_date, catalog=catalog)
+        # in a child process, as score_main
+        r = isolated.call(score.score, path, a.reference, a.time_days, a.reference_dir, names,
+                          case=case_opts, start_date=a.start_date, catalog=catalog,
+                          files=[path, a.reference])
         label = labels[k] if labels else (str(r["resolution"]).strip() if r["resolution"]
                                           not in (None, "") else Path(path).stem)
         results.append((path, label, r))
@@ -193,7 +201,12 @@ def convergence_table(results, measure: str = "l2_h", spacing: str = "auto",
     return table
 
 
+def _find(path: str, reference_dir) -> str:
+    run = fields.read(path)
+    return str(reference.find(run.attrs, reference_dir, run_days=list(run.days),
+                              exclude=run.path))
+
+
 def find_reference_main(a) -> int:
-    run = fields.read(a.run)
-    print(reference.find(run.attrs, a.reference_dir, run_days=list(run.days), exclude=run.path))
+    print(isolated.call(_find, a.run, a.reference_dir, files=[a.run]))
     return EXIT_PASS

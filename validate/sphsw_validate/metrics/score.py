@@ -64,13 +64,14 @@ import numpy as np
 
 from ..constants import TIME_TOL_DAYS
 from ..errors import ValidationError
-from ..files import fields, interpolate, reference, remap, solver, spectral
+from ..files import fields, integrity, interpolate, reference, remap, solver, spectral
 from ..files.fields import FieldFile
 from . import conservation, convergence, norms, stability, uncertainty
 
 PROVENANCE_KEYS = ("git_commit", "git_dirty", "compiler", "build_type", "compiler_flags",
                    "mpi_library", "netcdf_library", "ranks", "host", "start_utc", "end_utc",
-                   "wall_seconds", "core_seconds", "command_line", "time_step", "dt")
+                   "wall_seconds", "core_seconds", "command_line", "time_step", "dt",
+                   "run_digest")
 
 NORM_KEYS = tuple(f"{n}_{q}" for q in ("h", "wind", "zeta") for n in ("l1", "l2", "linf"))
 UNCERTAINTY_PREFIXES = ("reference_error_", "interpolation_error_", "uncertainty_", "at_reference_accuracy_")
@@ -101,6 +102,7 @@ class Comparison:
     notes: list
     measured: list | None = None   # per pair, the remap's measured errors (fallback)
     original: FieldFile | None = None   # the run on its own grid, before a remap
+    reference_sha256: str | None = None  # the reference file's, when recorded and checked
 
 
 def _match(days: np.ndarray, t: float) -> int | None:
@@ -268,6 +270,9 @@ def score(run_path, reference_path=None, time_days: float | None = None,
     'variant'} to score against the exact solution with no reference file; start_date:
     the date of the case's t = 0 in the run's time units; catalog: `sphsw cases --json`,
     to judge the catalog's thresholds (None: not judged)."""
+    # A file whose sha256 is recorded (run.json beside a campaign's run.nc,
+    # SHA256SUMS beside the stored references) must be that file (files/integrity.py).
+    run_sha = integrity.check(run_path)
     run = fields.read(run_path, names, time_days, start_date)
     if run.height_role is None:
         raise ValidationError(f"{run.path}: no height variable (h, the depth, or surface, the "
@@ -276,7 +281,8 @@ def score(run_path, reference_path=None, time_days: float | None = None,
     if case is not None:
         cmp = _exact_comparison(run, case, run_indices)
     else:
-        cmp = _file_comparison(run, reference_path, reference_dir, run_indices)
+        cmp = _file_comparison(run, reference_path, reference_dir, run_indices,
+                               _parameter_names(catalog, run))
     run, ref = cmp.run, cmp.ref
     notes = list(run.notes) + cmp.notes
     for name in ("u", "v"):
@@ -345,7 +351,24 @@ def score(run_path, reference_path=None, time_days: float | None = None,
     result["notes"] = notes
     result["provenance"] = {k: run.attrs[k] for k in PROVENANCE_KEYS if k in run.attrs}
     result["reference_attributes"] = dict(ref.attrs)
+    result["run_sha256"] = run_sha
+    result["reference_sha256"] = cmp.reference_sha256
     return result
+
+
+def _parameter_names(catalog, run: FieldFile) -> list[str] | None:
+    """The case's parameter names (catalog parameters and its variants'), to
+    tell a variant's stored reference from another's; None without a catalog."""
+    if not catalog:
+        return None
+    cid = run.case.strip().upper()
+    entry = next((e for e in catalog if str(e.get("id", "")).upper() == cid), None)
+    if entry is None:
+        return None
+    names = set((entry.get("parameters") or {}).keys())
+    for v in entry.get("variants", []):
+        names |= set((v.get("parameters") or {}).keys())
+    return sorted(names)
 
 
 def _on_run_points(run: FieldFile, path: str, attrs: dict, days: np.ndarray, values: dict,
@@ -393,13 +416,21 @@ def _exact_comparison(run: FieldFile, case: dict, run_indices: list[int]) -> Com
     return Comparison(run, ref, None, [(i, k) for k, i in enumerate(run_indices)], EXACT, notes)
 
 
-def _file_comparison(run: FieldFile, reference_path, reference_dir, run_indices) -> Comparison:
+def _file_comparison(run: FieldFile, reference_path, reference_dir, run_indices,
+                     parameters=None) -> Comparison:
     if reference_path is None:
         reference_path = reference.find(run.attrs, reference_dir,
                                         run_days=[float(run.days[i]) for i in run_indices],
-                                        exclude=run.path)
+                                        exclude=run.path, parameters=parameters)
+    ref_sha = integrity.check(reference_path)
     src = fields.read(reference_path)
     notes = same_case(run, src)
+    cmp = _file_comparison_of(run, src, run_indices, notes)
+    cmp.reference_sha256 = ref_sha
+    return cmp
+
+
+def _file_comparison_of(run: FieldFile, src: FieldFile, run_indices, notes) -> Comparison:
     if fields.on_same_grid(run, src):
         return Comparison(run, src, src, _time_pairs(run, src, run_indices), SAME_POINTS, notes)
     coefficients = spectral.of(src)

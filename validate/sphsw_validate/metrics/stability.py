@@ -36,6 +36,11 @@ MAX_GROWTH = 1.5
 
 
 def _finished(run: FieldFile, reference: FieldFile | None) -> tuple[bool | None, str]:
+    # a checkpoint or a last good state is never a finished run, whatever its
+    # `completed` says (a flipped byte there must not make it one: issue 37)
+    for key in ("checkpoint_of", "incomplete"):
+        if key in run.attrs:
+            return False, f"attribute {key}: a checkpoint or last good state, not a finished run"
     if "completed" in run.attrs:
         try:
             return bool(int(run.attrs["completed"])), "attribute completed"

@@ -6,8 +6,10 @@ them). Each run's own status comes first (campaign/run_status.py).
 Statuses of a run (kept apart in the summary):
     PASS    valid (metrics/score.py's verdict) and within every applicable threshold
     FAIL    scored, and invalid or over a threshold (a missed threshold)
-    ERROR   failed to run or to score (non-zero exit, no output, bad file)
-    NOREF   ran, but there is no reference to score it against
+    ERROR   failed to run or to score (non-zero exit, no output, bad or corrupt
+            file), or nothing scored: no reference covers its output days
+            (issue 37: this was NOREF, and a campaign of NOREF runs said PASS).
+            NOREF rows of older metrics.json files are read as ERROR.
     XFAIL   FAIL of a case the catalog marks expected_failure (a run that
             crashed or could not be scored is ERROR, always: issue 13)
     XPASS   PASS of such a case where its thresholds applied (noted; does
@@ -57,7 +59,8 @@ def case_summary(rows: list[dict], conv: list[dict], skipped: list[dict]) -> lis
         rs = [r for r in rows if r["case"] == cid]
         counts = {}
         for r in rs:
-            counts[r["status"]] = counts.get(r["status"], 0) + 1
+            st = "ERROR" if r["status"] == "NOREF" else r["status"]
+            counts[st] = counts.get(st, 0) + 1
         conv_fail = [c for c in conv if c["case"] == cid and not c["pass"]]
         xfail = any(r.get("expected_failure") for r in rs)
         if counts.get("ERROR"):
@@ -68,8 +71,8 @@ def case_summary(rows: list[dict], conv: list[dict], skipped: list[dict]) -> lis
             status = "XFAIL"
         elif counts.get("PASS") or counts.get("XPASS"):
             status = "PASS"
-        else:
-            status = "NOREF"
+        else:   # nothing scored: never a PASS
+            status = "ERROR"
         head = headline_run(rs)
         out.append({
             "case": cid, "status": status, "runs": len(rs), "counts": counts,
