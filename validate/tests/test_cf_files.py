@@ -124,7 +124,9 @@ def test_cdo_sinfo_reads_grid_and_dates_without_warning(written):
         # is a complaint about the file.
         with netCDF4.Dataset(path) as raw:
             n_groups = len(raw.groups)
-        groups_note = f"Warning (cdfInqContents): NetCDF4 groups not supported! Found {n_groups} root groups."
+        # (cdo's own grammar: "1 root group.", "3 root groups.")
+        groups_note = ("Warning (cdfInqContents): NetCDF4 groups not supported! Found "
+                       f"{n_groups} root group{'s' if n_groups != 1 else ''}.")
         if n_groups:
             assert groups_note in text, (path, text)
             text = text.replace(groups_note, "")
