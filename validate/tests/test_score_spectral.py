@@ -170,3 +170,35 @@ def test_fallback_remap_measures_its_own_error(tmp_path, capsys, w5):
         got_e, measured = s[f"l2_{q}"], s[f"interpolation_error_l2_{q}"]
         print(f"fallback 2 degrees: l2_{q} {got_e:.4g}, measured interpolation error {measured:.4g}")
         assert got_e > 1e-4 and abs(got_e - measured) <= 0.02 * got_e, (q, got_e, measured)
+
+
+def _has_coefficients(path) -> bool:
+    with netCDF4.Dataset(path) as d:
+        return "coefficients" in d.groups
+
+
+STORED = sorted(p.name for p in (locations.ROOT / "reference" / "data").glob("*.nc")
+                if _has_coefficients(p))
+
+
+@pytest.mark.parametrize("name", STORED)
+def test_every_stored_reference_synthesises_its_own_fields(name):
+    """Each stored reference that carries coefficients (W5, W6, GAL: issue 33
+    item 1) gives back its own 1-degree fields at every stored day, to the
+    bound above: the coefficients are those of the fields beside them."""
+    f = fields.read(locations.ROOT / "reference" / "data" / name)
+    c = spectral.of(f)
+    lat, lon = f.points
+    steps = list(range(len(f.days)))
+    got = c.at(steps, lat.ravel(), lon.ravel())
+    hs = f.hs if f.hs is not None else 0.0
+    for k in steps:
+        for key, stored in (("surface", f.fields["h"][k] + hs), ("u", f.fields["u"][k]),
+                            ("v", f.fields["v"][k]), ("zeta", f.fields["zeta"][k])):
+            err = np.max(np.abs(got[key][k].reshape(stored.shape) - stored)) / np.max(np.abs(stored))
+            assert err <= SYNTHESIS_TOL, (name, f.days[k], key, err)
+
+
+def test_the_stored_references_carry_coefficients():
+    # W5, W6 and GAL perturbed: every spectral reference a case judges by
+    assert {"W5_T213.nc", "W6_T213.nc", "GAL_perturbed1_T256.nc"} <= set(STORED), STORED
