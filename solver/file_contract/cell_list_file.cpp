@@ -63,12 +63,7 @@ void write_contents(int ncid, const CellListFile& f) {
   int dim_time, dim_cell;
   nc_check(nc_def_dim(ncid, "time", f.time_seconds.size(), &dim_time), "time dimension");
   nc_check(nc_def_dim(ncid, "cell", n, &dim_cell), "cell dimension");
-  const int v_time = define_variable(ncid, "time", NC_DOUBLE, {dim_time}, time_units, "time since start");
-  put_text(ncid, v_time, "standard_name", "time");
-  put_text(ncid, v_time, "calendar", time_calendar);
-  put_text(ncid, v_time, "axis", "T");
-  put_text(ncid, v_time, "comment", "the case's t = 0 is placed at the nominal date 2000-01-01 00:00:00");
-  const int v_days = define_variable(ncid, "days", NC_DOUBLE, {dim_time}, "days", "time since start in days of 86400 s");
+  const auto [v_time, v_days] = define_time_variables(ncid, dim_time);
   const int v_lat = define_variable(ncid, "lat", NC_DOUBLE, {dim_cell}, "degrees_north", "latitude");
   put_text(ncid, v_lat, "standard_name", "latitude");
   const int v_lon = define_variable(ncid, "lon", NC_DOUBLE, {dim_cell}, "degrees_east", "longitude");

@@ -57,6 +57,20 @@ int define_variable(int ncid, const std::string& name, int type, const std::vect
   return varid;
 }
 
+// The test cases have no date: the case's t = 0 is put at a nominal
+// reference date, so that xarray, cdo and ncview decode time with no
+// option (docs/user/file_contract.md); the values stay seconds since start.
+TimeVariables define_time_variables(int ncid, int dim_time) {
+  TimeVariables t;
+  t.time = define_variable(ncid, "time", NC_DOUBLE, {dim_time}, time_units, "time since start");
+  put_text(ncid, t.time, "standard_name", "time");
+  put_text(ncid, t.time, "calendar", time_calendar);
+  put_text(ncid, t.time, "axis", "T");
+  put_text(ncid, t.time, "comment", "the case's t = 0 is placed at the nominal date 2000-01-01 00:00:00");
+  t.days = define_variable(ncid, "days", NC_DOUBLE, {dim_time}, "days", "time since start in days of 86400 s");
+  return t;
+}
+
 void put_text(int ncid, int varid, const std::string& key, const std::string& value) {
   nc_check(nc_put_att_text(ncid, varid, key.c_str(), value.size(), value.c_str()), "attribute " + key);
 }
@@ -80,15 +94,7 @@ void write_contents(int ncid, const FieldFile& f) {
   nc_check(nc_def_dim(ncid, "lon", g.nlon(), &dim_lon), "lon dimension");
   nc_check(nc_def_dim(ncid, "bnds", 2, &dim_bnds), "bnds dimension");
 
-  // The test cases have no date: the case's t = 0 is put at a nominal
-  // reference date, so that xarray, cdo and ncview decode time with no
-  // option (docs/user/file_contract.md); the values stay seconds since start.
-  const int v_time = define_variable(ncid, "time", NC_DOUBLE, {dim_time}, time_units, "time since start");
-  put_text(ncid, v_time, "standard_name", "time");
-  put_text(ncid, v_time, "calendar", time_calendar);
-  put_text(ncid, v_time, "axis", "T");
-  put_text(ncid, v_time, "comment", "the case's t = 0 is placed at the nominal date 2000-01-01 00:00:00");
-  const int v_days = define_variable(ncid, "days", NC_DOUBLE, {dim_time}, "days", "time since start in days of 86400 s");
+  const auto [v_time, v_days] = define_time_variables(ncid, dim_time);
   const int v_lat = define_variable(ncid, "lat", NC_DOUBLE, {dim_lat}, "degrees_north", "latitude");
   put_text(ncid, v_lat, "standard_name", "latitude");
   put_text(ncid, v_lat, "axis", "Y");

@@ -72,5 +72,11 @@ void put_text(int ncid, int varid, const std::string& key, const std::string& va
 void put_global_attributes(int ncid, const Attributes& a);
 int define_variable(int ncid, const std::string& name, int type, const std::vector<int>& dims,
                     const std::string& units, const std::string& long_name);
+// The time coordinate (seconds since the nominal date, with its CF
+// attributes) and the days beside it, over dimension dim_time.
+struct TimeVariables {
+  int time = 0, days = 0;
+};
+TimeVariables define_time_variables(int ncid, int dim_time);
 
 } // namespace sphsw::format
