@@ -19,6 +19,7 @@
 #include "solver/simulation/stability_check.hpp"
 #include "solver/run/run_request.hpp"
 #include "solver/run/run_settings.hpp"
+#include "solver/run/scheme_presets.hpp"
 #include "solver/output/reconstruction_check.hpp"
 #include "solver/output/run_file_size.hpp"
 
@@ -281,6 +282,8 @@ format::Attributes record(const ResolvedRun& run, const Simulation& sim, const R
                            "N" + std::to_string(sim.global_particles())});
   if (c.options().variant) a.text["variant"] = *c.options().variant;
   add_settings_attributes(run.settings, a);
+  a.text["scheme"] = run.scheme;
+  if (!run.scheme_departures.empty()) a.text["scheme_departures"] = run.scheme_departures;
   a.numbers["particle_spacing_min_over_mean"] = out.init.point_quality.ratio();
   a.numbers["smoothing_length"] = out.init.smoothing_length;
   a.numbers["mean_neighbours"] = out.init.mean_neighbours;
@@ -484,6 +487,20 @@ Command add_run_command(CLI::App& app, int argc, const char* const* argv) {
   sub->add_option("--days", r->days, "Simulated days, in (0, 1e4] (default: the case's run length)")->type_name("FLOAT");
   sub->add_option("--out,-o", r->out, "Output run file (written atomically)")->required();
   sub->add_option("--output-days", r->output_days, "Comma-separated output days (default: the case's)");
+  {
+    std::string help = "Scheme preset, a named set of the options below (docs/design/method.md, \"Schemes\"); the "
+                       "catalog's [solver] settings and the options given override its values:";
+    for (const auto& p : scheme_presets()) {
+      help += "\n  " + p.name + ": " + p.summary;
+      if (!p.settings.empty()) {
+        help += " (";
+        for (std::size_t i = 0; i < p.settings.size(); ++i)
+          help += (i ? " --" : "--") + p.settings[i].first + " " + p.settings[i].second;
+        help += ")";
+      }
+    }
+    sub->add_option("--scheme", r->scheme, help)->default_str(default_scheme_preset())->type_name("NAME");
+  }
   // The option table: every setting's option, its help and its default.
   const RunSettings defaults;
   auto texts = std::make_shared<std::map<std::string, std::string>>();

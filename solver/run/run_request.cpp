@@ -2,6 +2,7 @@
 
 #include "cases/registry.hpp"
 #include "solver/output/isolated_read.hpp"
+#include "solver/run/scheme_presets.hpp"
 
 #include <cctype>
 #include <cmath>
@@ -66,6 +67,22 @@ CaseOptions case_from_restart(const RunRequest& r, const format::Attributes& a, 
   return o;
 }
 
+// --scheme's preset; std::invalid_argument naming the presets if unknown.
+const SchemePreset& requested_preset(const std::string& name) {
+  const SchemePreset* p = find_scheme_preset(name.empty() ? default_scheme_preset() : name);
+  if (!p) throw std::invalid_argument("--scheme: no scheme '" + name + "' (" + scheme_preset_names() + ")");
+  return *p;
+}
+
+// A restart's scheme: its file's attribute `scheme`; a file made before the
+// attribute existed has the preset its settings match exactly, if any.
+std::string restart_scheme(const format::Attributes& a, const RunSettings& restored) {
+  if (const auto it = a.text.find("scheme"); it != a.text.end()) return it->second;
+  for (const auto& p : scheme_presets())
+    if (scheme_departures(restored, p) == "none") return p.name;
+  return "unrecorded";
+}
+
 } // namespace
 
 ResolvedRun resolve(const RunRequest& r) {
@@ -93,6 +110,10 @@ ResolvedRun resolve(const RunRequest& r) {
                            incomplete->second.rfind("the run blew up", 0) == 0;
     restore_settings(run.settings, a, r.restart, given,
                      last_good ? std::set<std::string>{"cfl"} : std::set<std::string>{});
+    run.scheme = restart_scheme(a, run.settings);
+    if (!r.scheme.empty() && r.scheme != run.scheme)
+      throw std::invalid_argument("--scheme " + r.scheme + " differs from the restart file's scheme " + run.scheme +
+                                  "; a restarted run keeps the case and scheme of the run it continues");
     run.start_day = run.restart->state.time / earth::day;
   } else if (case_id.empty()) {
     throw std::invalid_argument("--case is required (or --restart RUN.nc)");
@@ -100,6 +121,11 @@ ResolvedRun resolve(const RunRequest& r) {
     if (!r.alpha.empty()) options.alpha = parse_number("alpha", r.alpha, NumberRange{}); // finite; the case checks its range
     if (r.perturbed) options.perturbed = true;
     if (!r.variant.empty()) options.variant = r.variant;
+  }
+  if (!run.restart) {
+    const SchemePreset& preset = requested_preset(r.scheme);
+    run.scheme = preset.name;
+    apply_scheme_preset(run.settings, preset);
   }
   run.test_case = make_case(case_id, options);
   if (run.restart) check_restart_state(run.restart->state, earth::radius, run.test_case->terms().momentum, r.restart);
@@ -115,6 +141,8 @@ ResolvedRun resolve(const RunRequest& r) {
   if (run.restart && run.restart->attributes.numbers.count("cfl") &&
       run.settings.simulation.cfl != run.restart->attributes.numbers.at("cfl"))
     run.restart->state.last_cfl = 0;
+  if (const SchemePreset* preset = find_scheme_preset(run.scheme))
+    run.scheme_departures = scheme_departures(run.settings, *preset);
 
   run.days = !r.days.empty() ? parse_number("days", r.days, run_ranges::days) : run.test_case->default_days();
   if (!r.checkpoint_every.empty())
@@ -141,6 +169,8 @@ std::string run_identity(const ResolvedRun& run, const RunRequest& r) {
     return std::string(buf);
   };
   std::string id = "case=" + run.test_case->id() + "\n";
+  // The preset names the method; its options are among the table's below.
+  id += "scheme=" + run.scheme + "\n";
   for (const auto& [k, v] : run.test_case->parameters()) id += k + "=" + number(v) + "\n";
   // Every option exactly (17 significant digits, not --help's %g): a
   // checkpoint of --cfl 0.4 is no checkpoint of --cfl 0.4000001.

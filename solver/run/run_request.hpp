@@ -26,6 +26,7 @@ struct RunRequest {
   std::string case_id, out, output_days, restart, variant;
   std::string alpha, days; // numbers, parsed and checked by parse_number (run_settings.hpp)
   std::string checkpoint_every; // days
+  std::string scheme; // --scheme: a preset of scheme_presets.hpp; empty: the default
   bool resume = false;
   bool perturbed = false, quiet = false;
   std::map<std::string, std::string> given;
@@ -39,17 +40,22 @@ struct ResolvedRun {
   double start_day = 0, days = 0;
   std::vector<double> output_days;
   std::string catalog_note; // the catalog's [solver] settings applied, if any
+  // The scheme preset the settings start from (a restart: its file's) and
+  // the scheme options that depart from it ("none", or "eta=1, cfl=0.2").
+  std::string scheme, scheme_departures;
   double checkpoint_every = 0; // days; 0: none
   std::string checkpoint;      // OUT.checkpoint
   std::optional<RestartFile> resume; // the checkpoint a --resume continues
 };
 
-// The case, settings, run length and output days of a request; throws
+// The case, settings (defaults < --scheme preset < catalog [solver] <
+// command line; a restart's from its file), run length and output days of
+// a request; throws
 // std::invalid_argument (a usage error) or std::runtime_error (a file).
 ResolvedRun resolve(const RunRequest& r);
 
 // What a checkpoint must have been made by for --resume to continue it:
-// the case and its parameters, every option of the table, the run length,
+// the case and its parameters, the scheme preset, every option of the table, the run length,
 // the output days, the restart it began from and the checkpoint interval,
 // as "key=value" lines (not the rank count: runs are bitwise the same at
 // any).

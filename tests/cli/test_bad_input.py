@@ -47,7 +47,8 @@ RUN_ROWS += [("run --particles 2.5", ["--particles=2.5"], 2, "--particles must b
              ("run --variant nosuch", ["--variant=nosuch"], 2, "case W2 has no variant 'nosuch' \\(variants: 'alpha=0'"),
              ("run --remap-degree 4", ["--remap-degree=4"], 2, r"--remap-degree must lie in \[1, 3\]"),
              ("run --remap-interpolation cubic", ["--remap-interpolation=cubic"], 2, "remap interpolation"),
-             ("run --output-reconstruction cubic", ["--output-reconstruction=cubic"], 2, "output reconstruction")]
+             ("run --output-reconstruction cubic", ["--output-reconstruction=cubic"], 2, "output reconstruction"),
+             ("run --scheme papr", ["--scheme=papr"], 2, r"--scheme: no scheme 'papr' \(remapped \| paper \| summation\)")]
 ALPHA = r"alpha must lie in \[0, pi\] for W2"
 RUN_ROWS += [(f"run --alpha {v}", [f"--alpha={v}"], 2, m) for v, m in
              {"nan": NOT_FINITE, "inf": NOT_FINITE, "-5": ALPHA, "1e300": ALPHA, "abc": NOT_A_NUMBER}.items()]
@@ -272,6 +273,27 @@ def test_restart_missing_file(sphsw, good_run, tmp_path):
     p, out, before, files = run_probe([sphsw, "run", "--restart", str(tmp_path / "none.nc"), "--days", "0.1",
                                        "--out", "OUT"], tmp_path, good_run)
     assert_refused(p, 2, "cannot restart from .*none.nc.*No such file", out, before, files, tmp_path)
+
+
+def test_restart_keeps_its_scheme(sphsw, good_run, tmp_path):
+    """A restart continues the run of its file: another --scheme is refused
+    (the good run's is the default, remapped)."""
+    assert netCDF4.Dataset(good_run).getncattr("scheme") == "remapped"
+    p, out, before, files = run_probe([sphsw, "run", "--restart", str(good_run), "--scheme", "paper", "--days",
+                                       "0.1", "-q", "--out", "OUT"], tmp_path, good_run)
+    assert_refused(p, 2, "--scheme paper differs from the restart file's scheme remapped", out, before, files,
+                   tmp_path)
+
+
+def test_scheme_is_recorded_with_its_departures(sphsw, tmp_path):
+    """The run file names the preset and the options given that depart from it."""
+    out = tmp_path / "paper.nc"
+    assert subprocess.run([sphsw] + RUN + ["--scheme", "paper", "--eta", "1.25", "--out", str(out)],
+                          timeout=120).returncode == 0
+    f = netCDF4.Dataset(out)
+    assert f.getncattr("scheme") == "paper"
+    assert f.getncattr("scheme_departures") == "eta=1.25"
+    assert f.getncattr("depth_equation") == "summation" and f.getncattr("remap_every") == 0
 
 
 def test_good_input_still_runs(sphsw, good_run, tmp_path):
