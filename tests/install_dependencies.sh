@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libcli11-dev libtomlplusplus-dev libsharp-dev
   python3-numpy python3-netcdf4 python3-matplotlib python3-pytest python3-jinja2
   python3-xarray cdo python3-setuptools chromium python3-cartopy
-  python3-pint python3-cftime
+  python3-pint python3-cftime ccache
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -16,7 +16,12 @@ uncommitted changes (tracked diff and untracked files), so the same edits
 are built and run once.
 
 The cache is <repository>/build/compare/ unless $SPHSW_COMPARE_CACHE is
-set. Both sides build the same targets (sphsw, and sphsw-spectral where the
+set. Where ccache is on PATH (Debian's ccache; SPHSW_CCACHE=0 turns it
+off) the compiler is launched through it with its base directory at the
+compare cache, so the object files of two revisions' worktrees, whose
+paths differ only in <commit12>, hash alike: a cold compare of
+neighbouring revisions compiles only the files that changed between them
+(and those that include the build's commit, build_info.hpp). Both sides build the same targets (sphsw, and sphsw-spectral where the
 revision has it) with the same cmake invocation as tests/build.sh:
 Release, this machine's compiler, flags from the revision's CMakeLists.
 """
@@ -107,6 +112,22 @@ class Build:
     log: Path | None = None
 
 
+def ccache_settings(base: Path, env: dict | None = None, which=shutil.which) -> tuple[list[str], dict]:
+    """(cmake arguments, environment) that launch the compilers through ccache,
+    or ([], {}) where there is none or SPHSW_CCACHE=0. CCACHE_BASEDIR = base,
+    the folder holding both the source and the build folder, makes the
+    absolute paths under it relative before hashing (<cache>/<a>/src/x.cpp
+    from <cache>/<a>/build/solver is ../../src/x.cpp, as it is for <b>);
+    CCACHE_NOHASHDIR leaves the working directory out of the hash (only -g
+    builds would record it; Release has no -g)."""
+    env = os.environ if env is None else env
+    path = which("ccache")
+    if not path or env.get("SPHSW_CCACHE", "1") == "0":
+        return [], {}
+    return ([f"-DCMAKE_CXX_COMPILER_LAUNCHER={path}", f"-DCMAKE_C_COMPILER_LAUNCHER={path}"],
+            {"CCACHE_BASEDIR": str(base.resolve()), "CCACHE_NOHASHDIR": "1"})
+
+
 def first_error(text: str) -> str:
     lines = [x.strip() for x in text.splitlines() if x.strip()]
     errs = [x for x in lines if re.search(r"\berror\b|Error", x)]
@@ -125,15 +146,21 @@ def build(source: Path, folder: Path, state: str, jobs: int, log) -> Build:
                              0.0, True, log=logf)
         except (OSError, ValueError):
             pass
-        log(f"building {state} from {source} in {bdir} (-j{jobs}; log {logf})")
+        launcher, launcher_env = ccache_settings(Path(os.path.commonpath([source.resolve(),
+                                                                          folder.resolve()])))
+        env = {**os.environ, **launcher_env}
+        log(f"building {state} from {source} in {bdir} (-j{jobs}"
+            f"{', through ccache' if launcher else ''}; log {logf})")
         t0 = time.monotonic()
         with open(logf, "w") as out:
             def step(cmd):
                 out.write(f"$ {' '.join(cmd)}\n")
                 out.flush()
-                return subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT).returncode
-            ok = step(["cmake", "-S", str(source), "-B", str(bdir),
-                       "-DCMAKE_BUILD_TYPE=Release"]) == 0
+                return subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, env=env).returncode
+            # -U the launchers: a build folder configured with ccache that is
+            # rebuilt without it (SPHSW_CCACHE=0) must not keep the cached value.
+            ok = step(["cmake", "-S", str(source), "-B", str(bdir), "-DCMAKE_BUILD_TYPE=Release",
+                       *(launcher or ["-UCMAKE_CXX_COMPILER_LAUNCHER", "-UCMAKE_C_COMPILER_LAUNCHER"])]) == 0
             targets = []
             if ok:
                 helptext = subprocess.run(["cmake", "--build", str(bdir), "--target", "help"],
@@ -158,7 +185,7 @@ def build(source: Path, folder: Path, state: str, jobs: int, log) -> Build:
         tmp.write_text(json.dumps({
             "state": state, "source": str(source), "build": str(bdir),
             "sphsw": str(b.sphsw), "spectral": b.spectral and str(b.spectral),
-            "targets": targets, "seconds": seconds, "jobs": jobs,
+            "targets": targets, "seconds": seconds, "jobs": jobs, "ccache": bool(launcher),
             "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}, indent=1) + "\n")
         os.replace(tmp, stamp)
         return b
