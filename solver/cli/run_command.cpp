@@ -24,6 +24,7 @@
 #include "solver/output/run_file_size.hpp"
 
 #include <mpi.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -149,12 +150,16 @@ std::string format_duration(double seconds) {
 void add_parallel_figures(const Simulation& sim, const RunSummary& summary, format::Attributes& a, bool talk) {
   const ExchangeStatistics x = sim.exchange_statistics();
   const double steps = std::max<double>(1.0, static_cast<double>(summary.steps));
-  constexpr int K = 9;
+  // The rank's peak resident memory so far (Linux reports ru_maxrss in KiB):
+  // the figure the scaling benchmark compares across rank counts.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  constexpr int K = 10;
   const double mine[K] = {static_cast<double>(sim.particles().owned), static_cast<double>(x.ghosts),
                           static_cast<double>(x.neighbour_ranks),
                           static_cast<double>(x.refresh_bytes) / steps, static_cast<double>(x.refresh_messages) / steps,
                           static_cast<double>(x.rebuild_bytes) / steps, static_cast<double>(x.rebuild_messages) / steps,
-                          x.seconds, static_cast<double>(x.migrated)};
+                          x.seconds, static_cast<double>(x.migrated), 1024.0 * static_cast<double>(usage.ru_maxrss)};
   const int ranks = sim.ranks();
   std::vector<double> all(K * static_cast<std::size_t>(ranks));
   MPI_Gather(mine, K, MPI_DOUBLE, all.data(), K, MPI_DOUBLE, 0, MPI_COMM_WORLD);
@@ -162,7 +167,7 @@ void add_parallel_figures(const Simulation& sim, const RunSummary& summary, form
   const char* names[K] = {"owned_particles", "ghost_particles", "neighbour_ranks",
                           "ghost_refresh_bytes_per_step", "ghost_refresh_messages_per_step",
                           "rebuild_bytes_per_step", "rebuild_messages_per_step", "exchange_seconds",
-                          "particles_migrated"};
+                          "particles_migrated", "peak_resident_bytes"};
   for (int k = 0; k < K; ++k) {
     std::vector<double> per_rank(static_cast<std::size_t>(ranks));
     for (int r = 0; r < ranks; ++r) per_rank[r] = all[K * r + k];
