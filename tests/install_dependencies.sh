@@ -9,6 +9,7 @@ packages=(
   python3-numpy python3-netcdf4 python3-matplotlib python3-pytest python3-jinja2
   python3-xarray cdo python3-setuptools chromium python3-cartopy
   python3-pint python3-cftime ccache
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,6 +8,7 @@ Its steps, one module each (this one strings them together):
     execute.py      running them (sphsw, and sphsw-spectral as a second method
                     where it is built and the catalog has a [spectral] table),
                     or reusing those already done; analytic references
+                    (slurm.py: each run a Slurm batch job, --launcher slurm)
     run_status.py   each run against its reference (metrics/score.py, in the
                     main thread: HDF5 is not thread-safe) and its status
     metrics/verdict.py, metrics/group_verdicts.py
@@ -36,7 +37,7 @@ from ..files import metrics_paths
 from ..metrics import group_verdicts, verdict
 from ..report import campaign_report, folder
 from ..version import commit_key
-from . import catalog, execute, options, plan, progress, run_status, tables
+from . import catalog, execute, options, plan, progress, run_status, slurm, tables
 from .planned_run import Run
 from .summary import print_summary
 
@@ -72,9 +73,13 @@ def campaign(a) -> int:
     announce(setup, a.tier, log)
     runner = execute.Runner(setup.sphsw, setup.spectral if setup.spectral_ok else None,
                             setup.ranks, a.force, log, setup.launcher, setup.cores,
-                            setup.cases_dir)
+                            setup.cases_dir, setup.batch)
     ref_dir = Path(a.reference_dir) if a.reference_dir else locations.reference_dir()
     rows = run_and_score(setup.runs, runner, ref_dir, setup.jobs, log)
+    if setup.batch is not None:
+        log(f"  slurm: {len(setup.batch.submitted)} job(s) submitted"
+            + (f" ({', '.join(setup.batch.submitted)})" if setup.batch.submitted else "")
+            + f", {sum(1 for r in rows if r.get('reused'))} run(s) reused")
     conv, summary, groups, result = judge(rows, setup.tier, setup.skipped)
     metrics = {"campaign": campaign_record(a, setup, started, execute.utc_now(),
                                            time.monotonic() - t_start),
@@ -106,6 +111,7 @@ class Setup:
     cases_dir: Path | None
     runs: list[Run]
     skipped: list[dict]
+    batch: slurm.SlurmLauncher | None = None
 
 
 def prepare(a) -> Setup:
@@ -133,7 +139,9 @@ def prepare(a) -> Setup:
     cores = os.cpu_count() or 1
     ranks = max(1, a.ranks)
     jobs = execute.parallel_runs(a.jobs, cores, ranks)
-    launcher = execute.find_mpi_launcher() if ranks > 1 else None
+    # --launcher slurm: jobs in the queue at a time (default all), ranks as the job starts them
+    batch = slurm.make(a, lambda s: None if a.quiet else print(s, flush=True))
+    launcher = batch.mpi if batch else execute.find_mpi_launcher() if ranks > 1 else None
     full, key, dirty = commit_key()
     if a.runs_key:
         key = a.runs_key
@@ -148,15 +156,19 @@ def prepare(a) -> Setup:
                               a.max_particles)
     if not runs:
         raise ValidationError("the tier selects no runs")
+    if batch is not None:
+        jobs = a.jobs or len(runs)
     return Setup(tier, sphsw, spectral, spectral_ok, notes, cores, ranks, jobs, launcher, full,
                  key, dirty, runs_root, campaign_id, Path(a.report_dir).resolve() / campaign_id,
-                 cases_dir, runs, skipped)
+                 cases_dir, runs, skipped, batch)
 
 
 def announce(s: Setup, tier_name: str, log) -> None:
     log(f"campaign {s.campaign_id}: tier {tier_name}, {len(s.runs)} runs, {s.jobs} in parallel, "
         f"{s.ranks} rank(s) each; runs in {s.runs_root}")
-    if s.launcher:
+    if s.batch:
+        log(f"  {s.batch.describe(s.ranks)}")
+    elif s.launcher:
         log(f"  SPH runs under {shlex.join(s.launcher.prefix(s.ranks, s.cores))}"
             + (f" ({s.ranks} ranks > {s.cores} cores)" if s.ranks > s.cores else ""))
     for n in s.notes:
@@ -225,6 +237,10 @@ def campaign_record(a, s: Setup, started: str, ended: str, wall_seconds: float) 
         "commit": s.commit, "commit_key": s.key, "dirty": s.dirty, "runs_dir": str(s.runs_root),
         "start_utc": started, "end_utc": ended,
         "wall_seconds": wall_seconds, "jobs": s.jobs, "ranks": s.ranks,
+        "launcher": "slurm" if s.batch else "local",
+        **({"slurm": {"jobs_submitted": len(s.batch.submitted),
+                      "sbatch_options": s.batch.opts.sbatch_options(),
+                      "mpi": s.batch.mpi.mode if s.batch.mpi else None}} if s.batch else {}),
         "machine": machine(), "solver": str(s.sphsw),
         "spectral": str(s.spectral) if s.spectral_ok else None, "notes": s.notes,
         "command_line": shlex.join([sys.executable, "-m", "sphsw_validate", *sys.argv[1:]]),

@@ -13,19 +13,25 @@ sha256 of everything that determines its result, namely the program's own
 content (sha256 of the sphsw / sphsw-spectral executable), the case as the
 solver reads it (its `sphsw cases --json` entry, after --cases-dir), and
 every word of its command line (numbers with all their digits; the --out
-path as its file name). The digest goes to the program (`--run-digest
-HEX`, stored as the run file's attribute run_digest) and into run.json. A
-folder whose run.json records the same digest, exit status 0 and the
-sha256 of the run.nc that is there is reused (--force reruns it); one of
-other inputs (another digest, or none) is not overwritten: it is moved
-aside to <folder>@<its digest12> (or @undigested-N), and a folder moved
-aside earlier whose digest is this run's is moved back and reused. A run.nc
+path as its file name) but not the MPI launcher's words before it (mpirun
+-n R, srun -n R: the solver is bitwise the same at any rank count, so a run
+is reused across rank counts and launchers; issue 35). The digest goes to
+the program (`--run-digest HEX`, stored as the run file's attribute
+run_digest) and into run.json. A folder whose run.json records the same
+digest, exit status 0 and the sha256 of the run.nc that is there is reused
+(--force reruns it); one of other inputs (another digest, or none) is not
+overwritten: it is moved aside to <folder>@<its digest12> (or
+@undigested-N), and a folder moved aside earlier whose digest is this
+run's is moved back and reused. A run.nc
 that is not the file its run wrote (another sha256) is not reused but
 reported (ERROR, "changed since its run wrote it"). Analytic references are
 made with `sphsw reference` per variant, named by their own digest
 (reference_<days>d-<digest12>.nc next to the variant's run folders, with a
 .json recording its digest and sha256), so a reference of other output
 days, another catalog or another solver is another file.
+
+With --launcher slurm (slurm.py) a run's command is a batch job instead of
+a child process; everything else here is the same.
 """
 
 from __future__ import annotations
@@ -145,6 +151,7 @@ class Children:
         self.procs: set[subprocess.Popen] = set()
         self.stopped = False
         self.setpriv = shutil.which("setpriv")
+        self.on_stop = []    # more to stop (slurm.py: the campaign's jobs cancelled)
 
     def run(self, cmd: list[str], **kw) -> int:
         """Run cmd to its end (kw as for Popen); its exit status."""
@@ -165,6 +172,8 @@ class Children:
         with self.lock:
             self.stopped = True
             procs = list(self.procs)
+        for stop in self.on_stop:
+            stop()
         for sig in (signal.SIGTERM, signal.SIGKILL):
             for p in procs:
                 if p.poll() is None:
@@ -215,11 +224,16 @@ def checkpoint_args(r: Run) -> list[str]:
 class Runner:
     def __init__(self, sphsw: Path, spectral: Path | None, ranks: int, force: bool, log,
                  launcher: MpiLauncher | None = None, cores: int | None = None,
-                 catalog_dir: Path | None = None):
+                 catalog_dir: Path | None = None, batch=None):
         self.sphsw, self.spectral, self.ranks, self.force, self.log = (
             sphsw, spectral, ranks, force, log)
         # The catalog the campaign planned from is the one the programs read.
         self.catalog_dir = catalog_dir
+        # --launcher slurm: a slurm.SlurmLauncher that runs each command as a
+        # job (None: here, as a child process); its ranks start as it says.
+        self.batch = batch
+        if batch is not None:
+            launcher = batch.mpi
         if ranks > 1 and launcher is None:
             launcher = find_mpi_launcher()
         self.launcher, self.cores = launcher, cores or os.cpu_count() or 1
@@ -227,21 +241,33 @@ class Runner:
         self.ref_locks: dict[str, threading.Lock] = {}
         self.made: set[str] = set()   # references made by this campaign (--force: once)
         self.children = Children()
+        if batch is not None:
+            self.children.on_stop.append(batch.stop)
         self.digest_options: dict[str, bool] = {}
 
     def program(self, r: Run) -> Path:
         return self.sphsw if r.method == "sph" else self.spectral
 
+    def ranks_of(self, r: Run) -> int:
+        return self.ranks if r.method == "sph" else 1
+
+    def launcher_words(self, r: Run) -> list[str]:
+        """The MPI launcher's words before r's program (none for one rank)."""
+        if r.method == "sph" and self.ranks > 1:
+            return self.launcher.prefix(self.ranks, self.cores)
+        return []
+
     def command(self, r: Run, out: Path) -> list[str]:
+        return [*self.launcher_words(r), *self.program_command(r, out)]
+
+    def program_command(self, r: Run, out: Path) -> list[str]:
+        """r's program's own command line (the launcher's words left out)."""
         # The solver applies the catalog's [solver] settings itself.
         if r.method == "sph":
-            cmd = [str(self.sphsw), "run", "-q", "--case", r.case, *variant_args(r.variant),
-                   "--particles", str(r.n), "--days", exact(r.days),
-                   "--output-days", days_csv(r.output_days), "--out", str(out),
-                   *r.extra_args, *checkpoint_args(r)]
-            if self.ranks > 1:
-                cmd = [*self.launcher.prefix(self.ranks, self.cores), *cmd]
-            return cmd
+            return [str(self.sphsw), "run", "-q", "--case", r.case, *variant_args(r.variant),
+                    "--particles", str(r.n), "--days", exact(r.days),
+                    "--output-days", days_csv(r.output_days), "--out", str(out),
+                    *r.extra_args, *checkpoint_args(r)]
         return [str(self.spectral), "run", "-q", "--threads", "1", "--case", r.case,
                 *variant_args(r.variant), "--truncation", str(r.n),
                 "--days", exact(r.days), "--output-days", days_csv(r.output_days),
@@ -266,9 +292,12 @@ class Runner:
 
     def run_digest(self, r: Run, cmd: list[str], program: Path) -> tuple[str, dict]:
         """(the run digest, what it is made of): the program's content, the case's
-        catalog entry as the solver read it, every word of the command (the
-        program's path and the --out path left out: the content and the folder
-        stand for them)."""
+        catalog entry as the solver read it, every word of the program's command
+        (the program's path and the --out path left out: the content and the
+        folder stand for them; an MPI launcher's words before the program left
+        out: the result is bitwise the same at any rank count)."""
+        if cmd and cmd[0] != str(program) and str(program) in cmd:
+            cmd = cmd[cmd.index(str(program)):]
         words = []
         for i, w in enumerate(cmd):
             if w == str(program):
@@ -317,6 +346,36 @@ class Runner:
         if r.run_file.exists():
             r.run_file.unlink()
         self.log(f"  run   {r.label}")
+        done = self.execute(r, cmd, digest)
+        status = done.pop("exit_status")
+        rec = {"command": key, "run_digest": digest, "run_digest_in_file": in_file,
+               "inputs": inputs, "exit_status": status, "ranks": self.ranks_of(r),
+               "launcher": "slurm" if self.batch is not None else "local", **done,
+               "reused": False}
+        if status == 0 and not r.run_file.exists():
+            rec["exit_status"] = -1
+            rec["error"] = "exit status 0 but no run file"
+        if rec["exit_status"] == 0:
+            rec["run_file_sha256"] = integrity.sha256_file(r.run_file)
+        else:
+            try:
+                text = (r.folder / "run.log").read_text(errors="replace")
+            except OSError:
+                text = ""
+            rec["error"] = rec.get("error") or f"exit status {status}: {failure_lines(text)}"
+        write_json_atomic(record_path, rec)
+        return rec
+
+    def execute(self, r: Run, cmd: list[str], digest: str) -> dict:
+        """Run r's command (here, or as a Slurm job with --launcher slurm):
+        {exit_status, wall_seconds_measured, start_utc, end_utc[, error, ...]}."""
+        if self.batch is not None:
+            try:
+                return self.batch.execute(r.label, r.folder, cmd, self.ranks_of(r), self.env(),
+                                          digest)
+            except OSError as e:
+                return {"exit_status": 127, "error": f"not submitted: {e}",
+                        "wall_seconds_measured": 0.0}
         t0, start = time.monotonic(), utc_now()
         try:
             with open(r.folder / "run.log", "w") as logf:
@@ -324,20 +383,8 @@ class Runner:
                                            env=self.env())
         except OSError:
             status = 127
-        wall = time.monotonic() - t0
-        rec = {"command": key, "run_digest": digest, "run_digest_in_file": in_file,
-               "inputs": inputs, "exit_status": status, "wall_seconds_measured": wall,
-               "start_utc": start, "end_utc": utc_now(), "reused": False}
-        if status == 0 and not r.run_file.exists():
-            rec["exit_status"] = -1
-            rec["error"] = "exit status 0 but no run file"
-        if rec["exit_status"] == 0:
-            rec["run_file_sha256"] = integrity.sha256_file(r.run_file)
-        else:
-            text = (r.folder / "run.log").read_text(errors="replace")
-            rec["error"] = rec.get("error") or f"exit status {status}: {failure_lines(text)}"
-        write_json_atomic(record_path, rec)
-        return rec
+        return {"exit_status": status, "wall_seconds_measured": time.monotonic() - t0,
+                "start_utc": start, "end_utc": utc_now()}
 
     def claim(self, folder: Path, digest: str) -> dict | None:
         """The run record of `folder` when it holds a run of this digest (None

@@ -8,6 +8,7 @@ import math
 
 from .. import locations
 from ..errors import ValidationError
+from . import slurm
 
 
 def check(a) -> tuple[list[str] | None, list[int] | None, float | None]:
@@ -81,7 +82,9 @@ def add_parser(sub) -> None:
                               "missing references do not count), 1 otherwise, 2 bad input.")
     p.add_argument("--tier", required=True, help="smoke | standard | full | hard (validate/sphsw_validate/tiers.toml)")
     p.add_argument("--force", action="store_true", help="rerun runs already done")
-    p.add_argument("--jobs", type=int, default=0, help="runs in parallel (default: the cores)")
+    p.add_argument("--jobs", type=int, default=0,
+                   help="runs in parallel (default: the cores; with --launcher slurm, jobs "
+                        "in the queue at a time, default all)")
     p.add_argument("--ranks", type=int, default=1,
                    help="MPI ranks per SPH run (default 1): R > 1 starts each SPH run as "
                         "mpirun -n R (or mpiexec; --oversubscribe with Open MPI when R "
@@ -113,3 +116,4 @@ def add_parser(sub) -> None:
     p.add_argument("--no-spectral", action="store_true", help="do not run the spectral model")
     p.add_argument("--no-report", action="store_true", help="metrics only, no report")
     p.add_argument("--quiet", action="store_true", help="summary only")
+    slurm.add_options(p)

@@ -51,7 +51,9 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
     row = {"case": r.case, "variant": r.variant["name"], "group": r.group, "variant_parameters":
            {k: r.variant[k] for k in ("alpha", "perturbed") if k in r.variant},
            "method": r.method, "resolution": r.resolution, "n": r.n, "days": r.days,
-           "output_days": r.output_days, "ranks": runner.ranks if r.method == "sph" else 1,
+           "output_days": r.output_days,
+           # the ranks that made the run (a reused run may be of another --ranks)
+           "ranks": rec.get("ranks") or (runner.ranks if r.method == "sph" else 1),
            "run_folder": str(r.folder), "run_file": str(r.run_file),
            "command": rec.get("command"), "reused": rec.get("reused", False),
            "wall_seconds_measured": rec.get("wall_seconds_measured"),

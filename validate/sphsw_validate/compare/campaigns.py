@@ -19,10 +19,12 @@ from .sides import Side, load_metrics
 
 
 def run_campaign(side: Side, ruler: Ruler, cache: Path, tier: str, cases: list[str] | None,
-                 jobs: int, repeat: int, log, planner: Path | None = None) -> dict:
+                 jobs: int, repeat: int, log, planner: Path | None = None,
+                 launcher_args: list[str] | None = None) -> dict:
     """Run (or reuse) the tier for one side; returns its metrics. planner: the solver
     whose reading of the catalog plans the runs (HEAD's), where the campaign has
-    --catalog-sphsw (since the campaign reads the catalog through the solver)."""
+    --catalog-sphsw (since the campaign reads the catalog through the solver).
+    launcher_args: --launcher slurm and its options, for the campaign."""
     key = f"{side.state}-{ruler.digest}" + ("" if repeat == 1 else f"-r{repeat}")
     cid = f"{key}-{tier}" + (f"-{'+'.join(cases)}" if cases else "")
     report_dir = cache / "campaigns" / ruler.state
@@ -41,6 +43,7 @@ def run_campaign(side: Side, ruler: Ruler, cache: Path, tier: str, cases: list[s
         cmd += ["--cases", ",".join(cases)]
     if jobs:
         cmd += ["--jobs", str(jobs)]
+    cmd += list(launcher_args or [])
     logf = report_dir / f"{cid}.log"
     tag = f"[{side.role}{'' if repeat == 1 else f' repeat {repeat}'}]"
     t0 = time.monotonic()

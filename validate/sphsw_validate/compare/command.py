@@ -2,6 +2,7 @@
 
     sphsw-validate compare BASE HEAD [--tier T] [--cases IDS] [--repeat K]
                             [--json FILE] [--markdown FILE] [--report-dir DIR]
+                            [--launcher local|slurm [--slurm-partition P ...]]
 
 BASE and HEAD are each
   - a git revision of this repository (branch, tag, sha, HEAD~3, main): it is
@@ -28,7 +29,9 @@ error): those runs are `failed`, with the solver's message.
 Runs are kept under <cache>/runs/<state>-<catalog digest>/ (state: the
 commit, or commit-dirty-hash for a working tree; the digest of the ruler's
 catalog, which the solver reads) and reused, so comparing the same pair
-again runs nothing (it only rescores). A ruler whose campaign predates
+again runs nothing (it only rescores). --launcher slurm and the --slurm-*
+options go to both campaigns (their runs Slurm jobs; the builds stay
+here). A ruler whose campaign predates
 --runs-key (446f0d6) keys its run folders by its own commit: then
 <cache>/runs-legacy/<state>-<digest>/<ruler commit>/.
 
@@ -51,6 +54,7 @@ import time
 from pathlib import Path
 
 from .. import git
+from ..campaign import slurm
 from ..errors import ValidationError
 from ..locations import ROOT
 from . import classify, report, result, revisions, terminal
@@ -69,6 +73,7 @@ def main(a) -> int:
                                                            flush=True))
     if a.repeat < 1:
         raise ValidationError(f"--repeat {a.repeat}: needs at least 1")
+    launcher_args = slurm.checked_forwarded_args(a)
     repo = git.toplevel(ROOT)
     cache = revisions.cache_root(repo or ROOT)
     base = parse_side(a.base, "base", repo, cache)
@@ -78,7 +83,7 @@ def main(a) -> int:
     tier = choose_tier(a.tier, base, head)
     cases = choose_cases(a.cases, tier, ruler, base, head)
     build(base, head, a.jobs or (os.cpu_count() or 1), log)
-    run_campaigns(base, head, ruler, cache, tier, cases, a.jobs, a.repeat, log)
+    run_campaigns(base, head, ruler, cache, tier, cases, a.jobs, a.repeat, log, launcher_args)
     comparison = classify_runs(base, head, ruler)
     res = result.result(comparison, base, head, ruler, tier, cases, a.repeat, repo, started,
                         time.monotonic() - t_start)
@@ -159,7 +164,8 @@ def build(base: Side, head: Side, jobs: int, log) -> None:
 
 
 def run_campaigns(base: Side, head: Side, ruler: Ruler | None, cache: Path, tier: str,
-                  cases: list[str] | None, jobs: int, repeat: int, log) -> None:
+                  cases: list[str] | None, jobs: int, repeat: int, log,
+                  launcher_args: list[str] | None = None) -> None:
     """Each side's campaign, --repeat times, HEAD first: BASE gets HEAD's
     analytic references (and is rescored if they differ from its own)."""
     planner = head.build.sphsw if head.build and not head.error else None
@@ -167,7 +173,8 @@ def run_campaigns(base: Side, head: Side, ruler: Ruler | None, cache: Path, tier
         for s in (head, base):
             if s.kind == "baseline" or s.error:
                 continue
-            m = run_campaign(s, ruler, cache, tier, cases, jobs, i, log, planner)
+            m = run_campaign(s, ruler, cache, tier, cases, jobs, i, log, planner,
+                             launcher_args)
             if i == 1:
                 s.metrics, s.metrics_path = m, Path(m["_path"])
                 s.made = sum(1 for r in m["runs"] if not r.get("reused"))
@@ -177,7 +184,8 @@ def run_campaigns(base: Side, head: Side, ruler: Ruler | None, cache: Path, tier
             s.campaign_seconds += m["_seconds"]
     if base.kind != "baseline" and not base.error and head.metrics is not None:
         if harmonise_references(base, head, log):
-            m = run_campaign(base, ruler, cache, tier, cases, jobs, 1, log, planner)
+            m = run_campaign(base, ruler, cache, tier, cases, jobs, 1, log, planner,
+                             launcher_args)
             base.metrics, base.metrics_path = m, Path(m["_path"])
             base.campaign_seconds += m["_seconds"]
 
@@ -250,3 +258,4 @@ def add_parser(sub) -> None:
     p.add_argument("--report-dir", metavar="DIR",
                    help="write an HTML report (index.html, index.md, compare.json, figures)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    slurm.add_options(p)
