@@ -166,6 +166,24 @@ std::string catalog_directory() {
 
 namespace {
 
+// A [solver] table (the case's) or a variant's `solver = {...}`: option
+// names to numbers or names (the solver checks them against its option
+// table when it applies them, run_settings.cpp).
+// 'variant' names the variant's entry in the messages (empty: the case's).
+std::map<std::string, SettingValue> solver_table(const toml::table& so, const std::string& variant,
+                                                 const std::string& path) {
+  const std::string where = variant.empty() ? "[solver] " : "variant '" + variant + "': solver ";
+  std::map<std::string, SettingValue> options;
+  for (const auto& [k, v] : so) {
+    const std::string key(k.str());
+    if (v.is_integer() || v.is_floating_point()) options[key] = finite_number(&v, where + key, path);
+    else if (const auto* name = v.as_string()) options[key] = name->get();
+    else fail(path, (variant.empty() ? "" : "variant '" + variant + "': ") + "solver option '" + key +
+                        "' must be a number or a name, got " + shown(v));
+  }
+  return options;
+}
+
 // A [spectral] table (the case's) or a variant's `spectral = {...}`: the
 // dissipation and its coefficient, and the default time scheme.
 CatalogSpectral spectral_settings(const toml::table& sp, const std::string& where, const std::string& path,
@@ -280,13 +298,7 @@ CatalogEntry load_catalog_file(const std::string& path) {
     }
   }
 
-  if (const auto* so = t["solver"].as_table())
-    for (const auto& [k, v] : *so) {
-      const std::string key(k.str());
-      if (v.is_integer() || v.is_floating_point()) c.solver_options[key] = finite_number(&v, "[solver] " + key, path);
-      else if (const auto* name = v.as_string()) c.solver_options[key] = name->get();
-      else fail(path, "solver option '" + key + "' must be a number or a name, got " + shown(v));
-    }
+  if (const auto* so = t["solver"].as_table()) c.solver_options = solver_table(*so, "", path);
 
   if (const auto* sp = t["spectral"].as_table()) {
     c.spectral = spectral_settings(*sp, "[spectral]", path);
@@ -334,6 +346,11 @@ CatalogEntry load_catalog_file(const std::string& path) {
         if (!vs) fail(path, "variant '" + v.name + "': spectral must be a table, e.g. spectral = { dissipation = \"none\" }");
         if (!c.spectral.supported) fail(path, "variant '" + v.name + "' sets spectral settings, but the case has no [spectral]");
         v.spectral = spectral_settings(*vs, "variant '" + v.name + "' spectral", path, c.spectral);
+      }
+      if ((*vt)["solver"]) {
+        const auto* vs = (*vt)["solver"].as_table();
+        if (!vs) fail(path, "variant '" + v.name + "': solver must be a table, e.g. solver = { diffusion = 1.0e5 }");
+        v.solver_options = solver_table(*vs, v.name, path);
       }
       c.variants.push_back(std::move(v));
     }

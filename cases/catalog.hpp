@@ -57,6 +57,9 @@ struct CatalogSpectral {
   std::string scheme = "si-leapfrog";
 };
 
+// A value of a [solver] setting: a number, or a name (e.g. a kernel).
+using SettingValue = std::variant<double, std::string>;
+
 struct CatalogVariant {
   std::string name;            // "alpha=pi/2", "perturbed", "default"
   CaseOptions options;         // what make_case gets for this variant
@@ -78,6 +81,12 @@ struct CatalogVariant {
   // ignore unknown variant keys, still read the catalog (validate compare
   // runs BASE's solver on HEAD's catalog).
   bool judged = true;
+  // Solver settings of this variant alone (`solver = { diffusion = 1.0e5 }`
+  // in its entry: GAL's perturbed jet runs with Galewsky et al.'s del^2
+  // diffusion, as its T256 reference does, the unperturbed one is judged
+  // inviscid). Applied after the case's [solver] table, before the command
+  // line (apply_catalog_settings()); keys as in [solver].
+  std::map<std::string, SettingValue> solver_options;
 
   // A file-name fragment: "alpha0.05", "perturbed1", else the name with
   // anything but [A-Za-z0-9.=-] replaced by '_' (appended to the alpha or
@@ -94,9 +103,6 @@ struct CatalogThresholds {
   std::string expected_failure;          // non-empty: a known failure, and why
 };
 
-
-// A value of a [solver] setting: a number, or a name (e.g. a kernel).
-using SettingValue = std::variant<double, std::string>;
 
 struct CatalogEntry {
   std::string id, title, source;

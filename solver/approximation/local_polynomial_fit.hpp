@@ -145,6 +145,10 @@ public:
   static constexpr int constant_term() { return 0 - first; }
   static constexpr int xi_term() { return 1 - first; }
   static constexpr int eta_term() { return 2 - first; }
+  // Index of the xi^2 and eta^2 terms (degree 2 and up): half the second
+  // derivatives d2f/dxi2 and d2f/deta2 (the least-squares Laplacian).
+  static constexpr int xi_xi_term() { return 3 - first; }
+  static constexpr int eta_eta_term() { return 5 - first; }
 
 private:
   // The distinct moments of G's lower triangle, each with the first entry

@@ -31,6 +31,9 @@ public:
   static constexpr int constant_term() { return 0 - first; }
   static constexpr int xi_term() { return 1 - first; }
   static constexpr int eta_term() { return 2 - first; }
+  // Index of the xi^2 and eta^2 terms (degree 2 and up; LocalPolynomialFit's).
+  static constexpr int xi_xi_term() { return 3 - first; }
+  static constexpr int eta_eta_term() { return 5 - first; }
 
   // The basis (1,) xi, eta, xi^2, xi eta, eta^2, xi^3, ... (the order of
   // LocalPolynomialFit<Degree, WithConstant>) at one sample of each lane:
@@ -100,7 +103,15 @@ public:
     }
     const LaneMask conditioned = smallest > 1e-12 * largest;
     for (int l = 0; l < lane_count; ++l) ok[l] = positive[l] != 0 && conditioned[l] != 0;
-    // z1 = G^-1 e_c1 and z2 = G^-1 e_c2: forward and back substitution.
+    solve(c1, c2);
+  }
+
+  // After fit(): z1 = G^-1 e_c1 and z2 = G^-1 e_c2 by forward and back
+  // substitution with the factor fit() made, for sample_weights(). fit()
+  // ends with it; called again, it gives the weights of two other terms of
+  // the same fit (the least-squares Laplacian's, after the gradient's)
+  // without a second factorisation.
+  SPHSW_LANES_INLINE void solve(int c1, int c2) {
     Lanes y1[terms], y2[terms];
     for (int i = 0; i < terms; ++i) {
       Lanes e1 = broadcast(i == c1 ? 1.0 : 0.0), e2 = broadcast(i == c2 ? 1.0 : 0.0);

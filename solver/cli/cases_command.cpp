@@ -31,6 +31,16 @@ std::string json_array(const std::vector<T>& items, F&& each) {
   return out + "]";
 }
 
+// A [solver] table or a variant's: {"eta": 1, "kernel": "wendland-c2"}.
+std::string solver_json(const std::map<std::string, SettingValue>& options) {
+  std::string s = "{";
+  for (const auto& [k, v] : options) {
+    s += (s.size() > 1 ? ", " : "") + json_string(k) + ": " +
+         (std::holds_alternative<double>(v) ? json_number(std::get<double>(v)) : json_string(std::get<std::string>(v)));
+  }
+  return s + "}";
+}
+
 std::string spectral_json(const CatalogSpectral& s) {
   return "{\"dissipation\": " + json_string(s.dissipation) + ", \"coefficient\": " + json_number(s.coefficient) +
          ", \"scheme\": " + json_string(s.scheme) + "}";
@@ -75,6 +85,7 @@ std::string to_json(const std::vector<CatalogEntry>& catalog) {
       }
       if (!v.judged) s += ", \"judged\": false";
       if (v.spectral) s += ", \"spectral\": " + spectral_json(*v.spectral);
+      if (!v.solver_options.empty()) s += ", \"solver\": " + solver_json(v.solver_options);
       s += ", \"days\": " + json_number(v.days) + ", \"output_days\": " + json_array(v.output_days, json_number);
       return s + ", \"reference\": " + json_string(reference_kind_name(v.reference)) + "}";
     });
@@ -90,14 +101,8 @@ std::string to_json(const std::vector<CatalogEntry>& catalog) {
     }
     if (!c.thresholds.expected_failure.empty())
       o << (first ? "" : ", ") << "\"expected_failure\": " << json_string(c.thresholds.expected_failure);
-    o << "},\n   \"solver\": {";
-    first = true;
-    for (const auto& [k, v] : c.solver_options) {
-      o << (first ? "" : ", ") << json_string(k) << ": "
-        << (std::holds_alternative<double>(v) ? json_number(std::get<double>(v)) : json_string(std::get<std::string>(v)));
-      first = false;
-    }
-    o << "},\n   \"spectral\": " << (c.spectral.supported ? spectral_json(c.spectral) : "null");
+    o << "},\n   \"solver\": " << solver_json(c.solver_options);
+    o << ",\n   \"spectral\": " << (c.spectral.supported ? spectral_json(c.spectral) : "null");
     o << ",\n   \"saturates\": {";
     first = true;
     for (const auto& [method, why] : c.saturates) {

@@ -55,7 +55,8 @@ RunSummary drive(Simulation& sim, RunRecorder& recorder, const RunSchedule& sche
       char line[320];
       std::snprintf(line, sizeof line,
                     "--cfl %g gives a first time step of %.3g s: about %.3g steps to day %g, more than the limit "
-                    "of %.0e steps a run may take (the step is --cfl x H / (sqrt(g h) + |u|))",
+                    "of %.0e steps a run may take (the step is --cfl x H / (sqrt(g h) + |u|), or the diffusive "
+                    "limit of --diffusion if smaller)",
                     sim.settings().cfl, dt, span / dt, schedule.output_times.back() / 86400.0, max_estimated_steps);
       throw TooManySteps(line);
     }

@@ -130,10 +130,27 @@ ResolvedRun resolve(const RunRequest& r) {
   run.test_case = make_case(case_id, options);
   if (run.restart) check_restart_state(run.restart->state, earth::radius, run.test_case->terms().momentum, r.restart);
   // The catalog's per-case solver settings (the [solver] table of its TOML
-  // file) replace the solver's defaults, the command line overrides both; a
+  // file) and then its variant's (`solver = {...}` in the variant's entry)
+  // replace the solver's defaults, the command line overrides both; a
   // restart has them from its file already.
-  if (!run.restart) run.catalog_note = apply_catalog_settings(run.settings, run.test_case->catalog(), given_names);
+  if (!run.restart) {
+    const CatalogEntry& entry = run.test_case->catalog();
+    run.catalog_note = apply_catalog_settings(run.settings, entry, given_names,
+                                              entry.variant_of(run.test_case->options()));
+  }
   for (const auto& [name, value] : given) find_setting_option(name)->set(run.settings, value);
+  // A catalog diffusion (GAL perturbed's) with a scheme the command line
+  // chose that cannot diffuse: said here, naming where the diffusion came
+  // from and how to run that scheme inviscid, before the Simulation's own
+  // refusal (which cannot tell the catalog from the command line).
+  const SchemeOptions& scheme = run.settings.simulation.scheme;
+  if (!run.restart && scheme.diffusion > 0 && !given_names.count("diffusion") &&
+      (scheme.depth != DepthEquation::continuity || scheme.gradient != PressureGradient::least_squares))
+    throw std::invalid_argument("the catalog (" + run.test_case->catalog().file + ") sets diffusion = " +
+                                find_setting_option("diffusion")->text(run.settings) + " for " +
+                                run.test_case->label() +
+                                ", which needs --depth continuity and --gradient least-squares; give --diffusion 0 "
+                                "to run this scheme without it");
   // A last good state continued with a smaller --cfl: its last step's
   // Courant number was the old --cfl's and passed that check; judged
   // against the new one it would refuse the state before any step of its

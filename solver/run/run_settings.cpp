@@ -121,6 +121,16 @@ std::vector<SettingOption> make_options() {
   // the flow alone) does not resolve. A negative C attracts: no repulsion.
   all.push_back(number_option("contact-strength", "contact_strength", "Contact repulsion strength C, in [0, 100]",
                               {0.0, 100.0}, [](auto& s) -> auto& { return s.simulation.scheme.contact_strength; }));
+  // Galewsky et al.'s 1e5 m^2/s is the one value in use; 1e7, a hundred
+  // times it, damps the smallest scale of N = 2562 (H about 670 km) in
+  // H^2 / nu, half a day, and the jet itself (1000 km) within days: no test
+  // case means more, and the bound catches an exponent too many.
+  auto diffusion = number_option("diffusion", "diffusion",
+                                 "Explicit del^2 diffusion nu [m^2/s] of the velocity and the free surface h + hs, "
+                                 "in [0, 1e7] (0 switches it off; needs --depth continuity)",
+                                 {0.0, 1e7}, [](auto& s) -> auto& { return s.simulation.scheme.diffusion; });
+  diffusion.default_when_unrecorded = true; // every run before the option was inviscid
+  all.push_back(diffusion);
   all.push_back(number_option("cfl", "cfl", "Courant number on (sqrt(g h) + |u|) and H", {0.0, 2.0, true, false},
                               [](auto& s) -> auto& { return s.simulation.cfl; }));
   all.push_back(number_option("skin", "skin",
@@ -217,21 +227,29 @@ void check_settings(const SimulationSettings& s) {
   for (const auto& o : setting_options()) validate(o, o.get(r));
 }
 
-std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, const std::set<std::string>& keep) {
+std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, const std::set<std::string>& keep,
+                                   const CatalogVariant* variant) {
   std::string note;
-  for (const auto& [key, value] : entry.solver_options) {
-    const SettingOption* o = find_setting_option(key);
-    if (!o) throw std::runtime_error(entry.file + ": [solver] " + key + " is not a run option");
-    if (!o->from_catalog) throw std::runtime_error(entry.file + ": [solver] " + key + " is not set by the catalog");
-    if (keep.count(key)) continue;
-    try {
-      o->set(s, value);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(entry.file + ": [solver] " + e.what());
+  // The case's table, then the variant's, each key checked the same way:
+  // a key in both takes the variant's value (and is noted once, as that).
+  auto apply = [&](const std::map<std::string, SettingValue>& options, const std::string& where,
+                   const std::map<std::string, SettingValue>* overridden) {
+    for (const auto& [key, value] : options) {
+      const SettingOption* o = find_setting_option(key);
+      if (!o) throw std::runtime_error(entry.file + ": " + where + key + " is not a run option");
+      if (!o->from_catalog) throw std::runtime_error(entry.file + ": " + where + key + " is not set by the catalog");
+      if (keep.count(key) || (overridden && overridden->count(key))) continue;
+      try {
+        o->set(s, value);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(entry.file + ": " + where + e.what());
+      }
+      note += (note.empty() ? "" : ", ") + key + " = " +
+              (o->is_name ? std::get<std::string>(value) : std::to_string(std::get<double>(value)));
     }
-    note += (note.empty() ? "" : ", ") + key + " = " +
-            (o->is_name ? std::get<std::string>(value) : std::to_string(std::get<double>(value)));
-  }
+  };
+  apply(entry.solver_options, "[solver] ", variant ? &variant->solver_options : nullptr);
+  if (variant) apply(variant->solver_options, "variant '" + variant->name + "' solver ", nullptr);
   return note;
 }
 
@@ -246,8 +264,9 @@ void restore_settings(RunSettings& s, const format::Attributes& a, const std::st
       file_value = it->second;
     } else {
       const auto it = a.numbers.find(o.attribute);
-      if (it == a.numbers.end()) throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + o.attribute + "'");
-      file_value = it->second;
+      if (it != a.numbers.end()) file_value = it->second;
+      else if (o.default_when_unrecorded) file_value = o.get(RunSettings{});
+      else throw std::runtime_error("cannot restart from '" + path + "': no attribute '" + o.attribute + "'");
     }
     if (const auto g = given.find(o.name); g != given.end() && !(g->second == file_value)) {
       // A smaller value of an option in 'may_be_smaller' is the one change

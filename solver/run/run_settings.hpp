@@ -57,6 +57,10 @@ struct SettingOption {
   std::string attribute; // "viscosity_beta"; empty: not recorded (the results do not depend on it)
   std::string help;
   bool from_catalog = true;  // a catalog's [solver] table may set it
+  // Run files made before the option existed have no attribute for it and
+  // ran with its default: a restart of one takes the default (empty: the
+  // attribute is required).
+  bool default_when_unrecorded = false;
   bool is_name = false;      // its values are names (text), else numbers
   NumberRange range;         // numbers only
   std::function<SettingValue(const RunSettings&)> get;
@@ -80,11 +84,14 @@ const SettingOption* find_setting_option(const std::string& name);
 // Simulation: the simulation floor sits below this table).
 void check_settings(const SimulationSettings& s);
 
-// Applies a catalog entry's [solver] table, except the options in 'keep'
-// (given on the command line); returns what it set ("eta = 1.000000"), or
-// an empty string. Throws std::runtime_error naming the catalog file for a
-// key that is no option or not one the catalog may set.
-std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, const std::set<std::string>& keep = {});
+// Applies a catalog entry's [solver] table and then, if given, its
+// variant's `solver = {...}` (a key in both: the variant's value), except
+// the options in 'keep' (given on the command line, which overrides both);
+// returns what it set ("eta = 1.000000"), or an empty string. Throws
+// std::runtime_error naming the catalog file for a key that is no option
+// or not one the catalog may set.
+std::string apply_catalog_settings(RunSettings& s, const CatalogEntry& entry, const std::set<std::string>& keep = {},
+                                   const CatalogVariant* variant = nullptr);
 
 // A restart continues the run of 'attributes': every recorded option takes
 // the file's value. An option in 'given' (name -> value) must agree with

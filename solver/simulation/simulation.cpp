@@ -3,6 +3,7 @@
 #include "solver/base/geometry.hpp"
 #include "solver/neighbours/neighbour_grid.hpp"
 #include "solver/remap/remapping.hpp"
+#include "solver/sph/diffusion.hpp"
 #include "solver/sph/signal_speed.hpp"
 
 #include <algorithm>
@@ -38,6 +39,18 @@ Simulation::Simulation(const Case& c, SimulationSettings s)
   if (terms_.momentum && s.scheme.depth == DepthEquation::continuity &&
       s.scheme.gradient != PressureGradient::least_squares)
     throw std::invalid_argument("--depth continuity needs --gradient least-squares (for its divergence)");
+  if (s.scheme.diffusion > 0) {
+    // The depth's diffusion is a tendency added along the path, which a
+    // depth summed from the masses has no place for; the Laplacian comes
+    // from the least-squares fits.
+    if (!terms_.momentum)
+      throw std::invalid_argument("case " + c.id() + " is advection only: --diffusion acts on the momentum and "
+                                  "depth equations, which it does not solve");
+    if (s.scheme.depth != DepthEquation::continuity || s.scheme.gradient != PressureGradient::least_squares)
+      throw std::invalid_argument("--diffusion needs --depth continuity and --gradient least-squares (the depth's "
+                                  "diffusion is a tendency of the carried depth; a summation depth has no place "
+                                  "for it)");
+  }
   const double spacing = radius_ * std::sqrt(4 * std::numbers::pi / static_cast<double>(s.particles));
   spacing_ = spacing;
   H_ = s.scheme.eta * spacing;
@@ -190,7 +203,9 @@ InitialisationReport Simulation::initialise(const ParticleSnapshot& state) {
   use_reference_pairs_ = false;
   summation_depth(p_, list_, *kernel_, radius_, geometry_, depth);
   if (settings_.scheme.gradient == PressureGradient::least_squares) {
-    least_squares_gradient_weights(p_, radius_, H_, 3, geometry_); // the next step's first depth update uses them
+    // The next step's first depth update uses them (and its diffusion the
+    // Laplacian's).
+    least_squares_gradient_weights(p_, radius_, H_, 3, geometry_, settings_.scheme.diffusion > 0);
     gradient_fallbacks_ += geometry_.fit_fallbacks;
   }
   unsigned long long pairs = geometry_.pairs();
@@ -346,7 +361,34 @@ double Simulation::stable_time_step() const {
   double fastest = fastest_signal_speed(p_, terms_.momentum ? gravity_ : 0.0);
   if (!terms_.momentum) fastest = std::max(fastest, H_ / earth::day);
   MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
-  return settings_.cfl * H_ / fastest;
+  const double advective = settings_.cfl * H_ / fastest;
+  if (!(settings_.scheme.diffusion > 0)) return advective;
+  return std::min(advective, diffusive_time_step());
+}
+
+double Simulation::diffusive_time_step() const {
+  // The diffusion is explicit: the velocity's is a forward-Euler step of
+  // dt (the kicks around x^n both take the force of u^(n-1/2)), the depth's
+  // two of dt / 2. Forward Euler on du/dt = nu L u is stable for the real
+  // eigenvalues of L in [-2 / (nu dt), 0], and by Gershgorin every
+  // eigenvalue of L lies within max_i 2 sum_j |L_ij| of 0 (the diagonal is
+  // -sum_j L_ij). So dt <= 1 / (nu max_i sum_j |L_ij|) is stable; half of
+  // it leaves room for the eigenvalues' imaginary parts (L is not
+  // symmetric). On a quasi-uniform set max_i sum_j |L_ij| is C / H^2 with
+  // C = 4.0, 5.3 with 30 % jitter (tests/solver/test_least_squares_operators.cpp),
+  // so this is dt <= H^2 / (10 nu): 2.8e4 s at N = 40962 and nu = 1e5,
+  // far above the CFL step there (about 170 s): the gravity waves set the
+  // step of GAL perturbed.
+  const PairGeometry& g = pairs();
+  double largest = 0;
+  for (std::size_t i = 0; i < p_.owned; ++i) {
+    double sum = 0;
+    for (std::size_t k = g.start[i]; k < g.start[i + 1]; ++k) sum += std::abs(g.lap[k]);
+    largest = std::max(largest, sum);
+  }
+  // A maximum: exact, so the same on every rank count.
+  MPI_Allreduce(MPI_IN_PLACE, &largest, 1, MPI_DOUBLE, MPI_MAX, settings_.communicator);
+  return 0.5 / (settings_.scheme.diffusion * largest);
 }
 
 void Simulation::order_by_cell(const std::vector<Vec3>& points) {
@@ -365,6 +407,8 @@ bool Simulation::update_pairs(bool want_vorticity, std::vector<double>* divergen
   const bool least_squares = scheme.gradient == PressureGradient::least_squares;
   const bool viscous = scheme.viscosity_alpha > 0 || scheme.viscosity_beta > 0;
   const bool contact = scheme.contact_radius * spacing_ > 0 && scheme.contact_strength > 0;
+  // The Laplacian weights from the same fits, for a run with diffusion only.
+  const bool diffusing = scheme.diffusion > 0;
   // The default scheme's passes read W_ij and g_ij alone (the fit, the
   // divergence and the force); a diagnostic step's disorder measures also
   // read c_ij and q_ij, added after the sweep (complete_pair_geometry(),
@@ -396,11 +440,11 @@ bool Simulation::update_pairs(bool want_vorticity, std::vector<double>* divergen
     // What pair_forces() then reads (its least-squares loop) and the fit
     // needs: the pairs and W_ij, no depth sum; the fit's g_ij in the same
     // sweep; c_ij and q_ij only for a diagnostic step.
-    pair_and_gradient_weights(p_, pair_list(), *kernel_, radius_, H_, gradient_degree, g, divergence);
+    pair_and_gradient_weights(p_, pair_list(), *kernel_, radius_, H_, gradient_degree, g, divergence, diffusing);
     if (want_complete) complete_pair_geometry(p_, *kernel_, radius_, g);
   } else {
     summation_depth(p_, pair_list(), *kernel_, radius_, g, continuity ? summed_depth_ : p_.h);
-    if (least_squares) least_squares_gradient_weights(p_, radius_, H_, gradient_degree, g);
+    if (least_squares) least_squares_gradient_weights(p_, radius_, H_, gradient_degree, g, diffusing);
   }
   if (least_squares) gradient_fallbacks_ += g.fit_fallbacks;
   if (at_reference) reference_pairs_configuration_ = configuration;
@@ -409,16 +453,25 @@ bool Simulation::update_pairs(bool want_vorticity, std::vector<double>* divergen
 
 void Simulation::carry_depth(double dt, double t, bool source_first, bool divergence_known) {
   if (!divergence_known) surface_divergence(p_, pairs(), divergence_);
-  if (!terms_.forcing) {
+  const bool diffusing = settings_.scheme.diffusion > 0;
+  if (!terms_.forcing && !diffusing) {
     for (std::size_t i = 0; i < p_.owned; ++i) p_.h[i] *= std::exp(-divergence_[i] * dt);
     return;
   }
-  // Dh/Dt = -h div_s u + S. The source changes the column's fluid, not its
-  // area V_i = m_i / h_i (only the divergence does): m_i follows h_i by the
-  // source's factor, so V_i is that of the unforced update.
-  const SourcesAtParticles& sources = sources_at(t);
+  if (diffusing) depth_diffusion();
+  // Dh/Dt = -h div_s u + S + nu lap_s (h + hs). The source and the
+  // diffusion change the column's fluid, not its area V_i = m_i / h_i (only
+  // the divergence does): m_i follows h_i by their factor, so V_i is that
+  // of the update without them. The diffusion, like the source, is taken
+  // after the first half's decay and before the second's, each time of the
+  // depth at the half's start (h^n at x^n, h^(n+1/2) at x^(n+1)): first
+  // order in time in the diffusion alone, whose time error is dt / 4 times
+  // its own rate of change, far below its size (docs/design/method.md).
+  const SourcesAtParticles* sources = terms_.forcing ? &sources_at(t) : nullptr;
   for (std::size_t i = 0; i < p_.owned; ++i) {
-    const double source = dt * sources.s[i];
+    double rate = sources ? sources->s[i] : 0.0;
+    if (diffusing) rate += depth_diffusion_[i];
+    const double source = dt * rate;
     double h = p_.h[i];
     if (!source_first) h *= std::exp(-divergence_[i] * dt);
     const double forced = h + source;
@@ -427,6 +480,19 @@ void Simulation::carry_depth(double dt, double t, bool source_first, bool diverg
     if (source_first) h *= std::exp(-divergence_[i] * dt);
     p_.h[i] = h;
   }
+}
+
+void Simulation::depth_diffusion() {
+  // The ghosts' depths of this moment (after a half step they hold those
+  // of its start unless a rebuild copied the owners' since; one rank has
+  // the owners' always): refreshed, so the sum is the same at any rank count.
+  exchange_->update_ghosts({{&p_.h, 1}});
+  // The free surface: the spectral model diffuses g (h + hs), not h.
+  surface_.assign(p_.h.begin(), p_.h.end());
+  if (terms_.topography)
+    for (std::size_t i = 0; i < p_.size(); ++i) surface_[i] += case_.topography(p_.position(i));
+  surface_laplacian(p_, pairs(), surface_, depth_diffusion_);
+  for (double& x : depth_diffusion_) x *= settings_.scheme.diffusion;
 }
 
 void Simulation::evaluate_initial_forces(bool want_vorticity) {
@@ -563,9 +629,9 @@ void Simulation::evaluate_forces(bool want_vorticity, double t) {
     bottom_.resize(p_.size());
     for (std::size_t i = 0; i < p_.size(); ++i) bottom_[i] = case_.topography(p_.position(i));
   }
-  if (terms_.forcing) {
-    // A depth source changes m_i too (carry_depth): the ghosts' V_j = m_j / h_j
-    // (disorder measures, SPH sums) need both.
+  if (terms_.forcing || settings_.scheme.diffusion > 0) {
+    // A depth source or the diffusion changes m_i too (carry_depth): the
+    // ghosts' V_j = m_j / h_j (disorder measures, SPH sums) need both.
     exchange_->update_ghosts({{&p_.h, 1}, {&p_.m, 1}});
   } else {
     exchange_->update_ghosts({{&p_.h, 1}});
@@ -593,6 +659,11 @@ void Simulation::evaluate_forces(bool want_vorticity, double t) {
   ax_ = forces_.ax;
   ay_ = forces_.ay;
   az_ = forces_.az;
+  // nu P lap_s u of the current velocities (the ghosts' are current: every
+  // caller refreshed them with the positions), part of the acceleration the
+  // kicks around x^(n+1) apply and a restart reads back.
+  if (settings_.scheme.diffusion > 0)
+    add_velocity_diffusion(p_, pairs(), settings_.scheme.diffusion, radius_, ax_, ay_, az_);
   if (terms_.forcing) {
     // The momentum source at the positions and time of this evaluation: the
     // kicks around a step then take it at (x^n, t^n) and (x^(n+1), t^(n+1)),

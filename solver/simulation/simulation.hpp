@@ -4,7 +4,8 @@
 // Equations (docs/design/method.md, Cartesian form with the multiplier eliminated):
 //   Dh/Dt = -h div_s u            (carried along the path with the least-squares
 //                                  divergence, or the summation depth h_i = sum m_j W_ij)
-//   Du/Dt = -f n x u - g grad_s(h + hs) - (|u|^2/a^2) X
+//   Du/Dt = -f n x u - g grad_s(h + hs) - (|u|^2/a^2) X  (+ nu P lap_s u with --diffusion,
+//                                  and Dh/Dt + nu lap_s (h + hs): solver/sph/diffusion.hpp)
 //   DX/Dt = u, |X| = a
 // Integration is kick-drift-kick: each half kick rotates u about n for the
 // Coriolis term (its exact solution) around a kick by the tangent force; the
@@ -108,8 +109,12 @@ public:
   // elsewhere). Collective.
   ParticleSnapshot snapshot(int root = 0) const;
 
-  // Largest stable step by the CFL rule.
+  // Largest stable step: the CFL rule's, and with diffusion at most the
+  // diffusive limit (diffusive_time_step()). Collective.
   double stable_time_step() const;
+  // The explicit diffusion's stable step from the current Laplacian
+  // weights, 0.5 / (nu max_i sum_j |L_ij|) (a run with diffusion only). Collective.
+  double diffusive_time_step() const;
 
   // Advances by dt. With want_vorticity the SPH vorticity of the new state is
   // computed too (diagnostic and output steps only: it costs a 3x3 product
@@ -146,6 +151,9 @@ public:
   const SphericalKernel& kernel() const { return *kernel_; }
   double smoothing_length() const { return H_; }
   const NeighbourList& neighbours() const { return list_; }
+  // The pairs of the current positions and their weights (with diffusion,
+  // the Laplacian's too): what the last step's passes read.
+  const PairGeometry& pair_geometry() const { return pairs(); }
   // The Verlet skin this run uses, a fraction of the support (at most the
   // settings' skin: list_skin()).
   double skin() const { return skin_; }
@@ -190,6 +198,9 @@ private:
   // (source_first false) and before it on the second (source_first true):
   // see step(). 'divergence_known': divergence_ holds div_s u already.
   void carry_depth(double dt, double t, bool source_first, bool divergence_known = false);
+  // nu lap_s (h + hs) of the current depths at the current pairs, into
+  // depth_diffusion_ (owned particles; refreshes the ghosts' depths first).
+  void depth_diffusion();
   void remap(bool want_vorticity);
   // remap()'s steps: the flow's fields twiced at this rank's particles (in
   // particle_fields()' order, the twiced values kept in 'twiced'); the whole
@@ -261,6 +272,7 @@ private:
   std::vector<double> ax_, ay_, az_; // total tangent acceleration (no Coriolis)
   std::vector<double> volume_;       // advection-only cases: V_i
   std::vector<double> summed_depth_, divergence_; // continuity depth: scratch
+  std::vector<double> surface_, depth_diffusion_; // diffusion: scratch
   SourcesAtParticles sources_;                    // forced cases: sources_at()
   ReferenceSet reference_;           // when remapping or carrying the depth
   // The decomposition of the reference set and this rank's ids in it, from

@@ -18,15 +18,29 @@ using pair_pass_parts::start_pair_pass;
 
 namespace {
 
+// The Laplacian's weight of a sample from its weights c_xx and c_yy in the
+// xi^2 and eta^2 coefficients: lap_s f(0) = f_xx + f_yy (tangent-plane
+// coordinates whose metric is I + O(r^2) at the centre: no first-derivative
+// term), f_xx = 2 c_xx / H^2 in xi = x / H. For one sample (double) or
+// eight (Lanes), the same arithmetic.
+template <class T> SPHSW_LANES_INLINE T laplacian_weight(T along_xi_xi, T along_eta_eta, double two_over_H2) {
+  return (along_xi_xi + along_eta_eta) * two_over_H2;
+}
+
 // One particle's fit by LocalPolynomialFit, from degree 'degree' down until
 // one is determined (zero weights if none is): the particles whose batched
-// fit failed.
+// fit failed. With 'laplacian' also its Laplacian weights, from the same
+// fit if it is of degree 2 or more, else zeros (a linear fit has no second
+// derivatives: no diffusion at that particle).
 void fit_one_particle(const Particles& p, std::size_t i, double radius, double smoothing_length, int degree,
-                      PairGeometry& g, FitWorkspace& workspace) {
+                      PairGeometry& g, FitWorkspace& workspace, bool laplacian) {
   const double inv_a = 1.0 / radius, inv_s = radius / smoothing_length, inv_H = 1.0 / smoothing_length;
+  const double two_over_H2 = 2.0 * inv_H * inv_H;
   const TangentFrame frame(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) * inv_a);
   const std::size_t begin = g.start[i], end = g.start[i + 1];
   std::vector<double> xi(end - begin), eta(end - begin), along_e1(end - begin), along_e2(end - begin);
+  std::vector<double> along_xi_xi(laplacian ? end - begin : 0), along_eta_eta(laplacian ? end - begin : 0);
+  bool second_derivatives = false;
   for (std::size_t k = begin; k < end; ++k) {
     const std::size_t j = g.index[k];
     const Eigen::Vector3d d = Eigen::Vector3d(p.x[j], p.y[j], p.z[j]) * inv_a - frame.n;
@@ -37,6 +51,12 @@ void fit_one_particle(const Particles& p, std::size_t i, double radius, double s
     const bool solved = with_polynomial_fit<false>(order, workspace, [&](auto fit) {
       if (!fit.fit(end - begin, xi.data(), eta.data(), &g.w[begin])) return false;
       fit.sample_weights(fit.xi_term(), along_e1.data(), fit.eta_term(), along_e2.data());
+      if constexpr (decltype(fit)::terms >= 5) {
+        if (laplacian) {
+          fit.sample_weights(fit.xi_xi_term(), along_xi_xi.data(), fit.eta_eta_term(), along_eta_eta.data());
+          second_derivatives = true;
+        }
+      }
       return true;
     });
     if (!solved) {
@@ -49,20 +69,32 @@ void fit_one_particle(const Particles& p, std::size_t i, double radius, double s
       g.gy[k] = c1 * frame.e1.y() + c2 * frame.e2.y();
       g.gz[k] = c1 * frame.e1.z() + c2 * frame.e2.z();
     }
+    if (laplacian)
+      for (std::size_t k = begin; k < end; ++k)
+        g.lap[k] = second_derivatives
+                       ? laplacian_weight(along_xi_xi[k - begin], along_eta_eta[k - begin], two_over_H2)
+                       : 0.0;
     return;
   }
   for (auto* weights : {&g.gx, &g.gy, &g.gz})
     std::fill(weights->begin() + static_cast<std::ptrdiff_t>(begin),
               weights->begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+  if (laplacian)
+    std::fill(g.lap.begin() + static_cast<std::ptrdiff_t>(begin), g.lap.begin() + static_cast<std::ptrdiff_t>(end),
+              0.0);
 }
 
 // The fits of 'Degree' for owned particles begin .. end - 1, eight at a
 // time (polynomial_fit_batch.hpp); the particles whose fit is not
-// determined are added to 'undetermined' for fall_back().
+// determined are added to 'undetermined' for fall_back(). With 'laplacian'
+// (Degree 2 or 3) the Laplacian weights too, from the same factorisation
+// solved again for the xi^2 and eta^2 terms.
 template <int Degree>
 void batched_gradient_weights(const Particles& p, double radius, double smoothing_length, PairGeometry& g,
-                              std::vector<std::size_t>& undetermined, std::size_t begin, std::size_t end) {
+                              std::vector<std::size_t>& undetermined, std::size_t begin, std::size_t end,
+                              bool laplacian) {
   const double inv_a = 1.0 / radius, inv_s = radius / smoothing_length, inv_H = 1.0 / smoothing_length;
+  const double two_over_H2 = 2.0 * inv_H * inv_H;
   // Per batch: the neighbours' positions and weights gathered lane by lane
   // into memory (a lane's pairs are contiguous), then everything else on
   // whole Lanes, then the weights scattered back lane by lane. Filling a
@@ -130,6 +162,21 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
         g.gz[start[l] + k] = gz[k][l];
       }
     }
+    if constexpr (Degree >= 2) {
+      if (laplacian) {
+        // gx is free again: it holds the Laplacian weights until scattered.
+        fit.solve(fit.xi_xi_term(), fit.eta_eta_term());
+        for (std::size_t k = 0; k < samples; ++k) {
+          Lanes along_xi_xi, along_eta_eta;
+          fit.sample_weights(xi[k], eta[k], w[k], along_xi_xi, along_eta_eta);
+          gx[k] = laplacian_weight(along_xi_xi, along_eta_eta, two_over_H2);
+        }
+        for (int l = 0; l < lane_count; ++l) {
+          if (!ok[l]) continue;
+          for (std::size_t k = 0; k < count[l]; ++k) g.lap[start[l] + k] = gx[k][l];
+        }
+      }
+    }
     for (int l = 0; l < lane_count; ++l)
       if (first + static_cast<std::size_t>(l) < end && !ok[l]) undetermined.push_back(first + l);
   }
@@ -138,25 +185,28 @@ void batched_gradient_weights(const Particles& p, double radius, double smoothin
 // batched_gradient_weights<Degree> for a run-time degree (check_gradient_degree()).
 inline void batched_gradient_weights_of(int degree, const Particles& p, double radius, double smoothing_length,
                                         PairGeometry& g, std::vector<std::size_t>& undetermined, std::size_t begin,
-                                        std::size_t end) {
-  if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined, begin, end);
-  if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined, begin, end);
-  if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined, begin, end);
+                                        std::size_t end, bool laplacian) {
+  if (degree == 1) batched_gradient_weights<1>(p, radius, smoothing_length, g, undetermined, begin, end, laplacian);
+  if (degree == 2) batched_gradient_weights<2>(p, radius, smoothing_length, g, undetermined, begin, end, laplacian);
+  if (degree == 3) batched_gradient_weights<3>(p, radius, smoothing_length, g, undetermined, begin, end, laplacian);
 }
 
-void check_gradient_degree(int degree) {
+void check_gradient_degree(int degree, bool laplacian) {
   if (degree < 1 || degree > 3) throw std::invalid_argument("least-squares gradient: the degree must be 1, 2 or 3");
+  if (laplacian && degree < 2)
+    throw std::invalid_argument("least-squares Laplacian: the degree must be 2 or 3 (a linear fit has no second "
+                                "derivatives)");
 }
 
 // The particles whose batched fit was not determined: fitted one by one,
 // from the requested degree down to the highest one the neighbourhood
 // supports.
 void fall_back(const Particles& p, double radius, double smoothing_length, int degree, PairGeometry& g,
-               const std::vector<std::size_t>& undetermined) {
+               const std::vector<std::size_t>& undetermined, bool laplacian) {
   FitWorkspace workspace;
   for (std::size_t i : undetermined) {
     ++g.fit_fallbacks;
-    fit_one_particle(p, i, radius, smoothing_length, degree - 1, g, workspace);
+    fit_one_particle(p, i, radius, smoothing_length, degree - 1, g, workspace, laplacian);
   }
 }
 
@@ -168,32 +218,36 @@ constexpr std::size_t weights_chunk = 32 * lane_count;
 } // namespace
 
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
-                                    PairGeometry& g, InstructionSet set) {
+                                    PairGeometry& g, InstructionSet set, bool laplacian) {
   const std::size_t pairs = g.pairs();
+  check_gradient_degree(degree, laplacian);
   // Every entry is written below (a fit's weights or, where no degree is
   // determined, zeros).
   g.gx.resize(pairs);
   g.gy.resize(pairs);
   g.gz.resize(pairs);
+  if (laplacian) g.lap.resize(pairs);
+  else g.lap.clear();
   g.fit_fallbacks = 0;
   std::vector<std::size_t> undetermined;
-  check_gradient_degree(degree);
   with_instruction_set(set, [&] {
-    batched_gradient_weights_of(degree, p, radius, smoothing_length, g, undetermined, 0, p.owned);
+    batched_gradient_weights_of(degree, p, radius, smoothing_length, g, undetermined, 0, p.owned, laplacian);
   });
-  fall_back(p, radius, smoothing_length, degree, g, undetermined);
+  fall_back(p, radius, smoothing_length, degree, g, undetermined, laplacian);
 }
 
 void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
                                double radius, double smoothing_length, int degree, PairGeometry& g,
-                               std::vector<double>* divergence) {
+                               std::vector<double>* divergence, bool laplacian) {
   if (divergence) divergence->resize(p.owned);
-  check_gradient_degree(degree);
+  check_gradient_degree(degree, laplacian);
   start_pair_pass<false>(p, list, g, nullptr);
   for (auto* weights : {&g.gx, &g.gy, &g.gz}) {
     weights->clear();
     weights->reserve(list.pairs());
   }
+  g.lap.clear();
+  if (laplacian) g.lap.reserve(list.pairs());
   g.fit_fallbacks = 0;
   std::vector<std::size_t> undetermined;
   with_instruction_set(instruction_set_in_use(), [&] {
@@ -202,18 +256,19 @@ void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, co
       pair_pass_over<false>(p, list, kernel, radius, g, nullptr, begin, end);
       // Every entry is written: a fit's weights, or fall_back()'s.
       for (auto* weights : {&g.gx, &g.gy, &g.gz}) weights->resize(g.pairs());
-      batched_gradient_weights_of(degree, p, radius, smoothing_length, g, undetermined, begin, end);
+      if (laplacian) g.lap.resize(g.pairs());
+      batched_gradient_weights_of(degree, p, radius, smoothing_length, g, undetermined, begin, end, laplacian);
       if (divergence) surface_divergence_over(p, g, begin, end, divergence->data());
     }
   });
-  fall_back(p, radius, smoothing_length, degree, g, undetermined);
+  fall_back(p, radius, smoothing_length, degree, g, undetermined, laplacian);
   if (divergence)
     for (std::size_t i : undetermined) surface_divergence_over(p, g, i, i + 1, divergence->data());
 }
 
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
-                                    PairGeometry& g) {
-  least_squares_gradient_weights(p, radius, smoothing_length, degree, g, instruction_set_in_use());
+                                    PairGeometry& g, bool laplacian) {
+  least_squares_gradient_weights(p, radius, smoothing_length, degree, g, instruction_set_in_use(), laplacian);
 }
 
 } // namespace sphsw

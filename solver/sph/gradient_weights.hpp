@@ -21,10 +21,19 @@ namespace sphsw {
 // The fits run eight particles at a time on the instruction set in use
 // (instruction_set.hpp); the overload with 'set' names it (the results are
 // the same on every set, to the bit).
+// With 'laplacian' (degree 2 or 3: a run with diffusion) the same fits also
+// give the least-squares Laplacian weights L_ij of geometry.lap,
+// lap_s f_i = sum_j L_ij (f_j - f_i): the xi^2 and eta^2 coefficients of
+// the fit (one factorisation, solved again), 2 (c_xx + c_yy) / H^2. The
+// orthographic tangent-plane coordinates have the metric I + O(r^2) at the
+// centre (no Christoffel term there), so f_xx + f_yy at the centre is the
+// Laplace-Beltrami operator exactly, and the degree-3 fit gives it to
+// O(H^2) on any regular arrangement (tests). Without it geometry.lap is
+// left empty and nothing else changes, to the bit.
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
-                                    PairGeometry& geometry);
+                                    PairGeometry& geometry, bool laplacian = false);
 void least_squares_gradient_weights(const Particles& p, double radius, double smoothing_length, int degree,
-                                    PairGeometry& geometry, InstructionSet set);
+                                    PairGeometry& geometry, InstructionSet set, bool laplacian = false);
 
 // pair_weights() and then least_squares_gradient_weights(), to the bit, in
 // one sweep: chunk by chunk of the owned particles, so that each chunk's
@@ -34,8 +43,9 @@ void least_squares_gradient_weights(const Particles& p, double radius, double sm
 // surface_divergence() of the velocities over the new weights, to the bit,
 // each chunk's while its weights are in cache (a pass over the weights from
 // memory saved: the continuity depth's second half step reads it).
+// 'laplacian' as for least_squares_gradient_weights().
 void pair_and_gradient_weights(const Particles& p, const NeighbourList& list, const SphericalKernel& kernel,
                                double radius, double smoothing_length, int degree, PairGeometry& geometry,
-                               std::vector<double>* divergence = nullptr);
+                               std::vector<double>* divergence = nullptr, bool laplacian = false);
 
 } // namespace sphsw

@@ -32,6 +32,10 @@ struct PairGeometry {
   // grad_s f_i = sum_j g_ij (f_j - f_i), g_ij tangent at i [1/m]. Empty
   // unless the scheme uses them.
   std::vector<double> gx, gy, gz;
+  // Least-squares Laplacian weights from the same fits (a run with
+  // diffusion only): lap_s f_i = sum_j lap_ij (f_j - f_i) [1/m^2]. Empty
+  // otherwise, so that a run without diffusion computes and keeps nothing.
+  std::vector<double> lap;
   // Particles whose fit fell back to a lower degree (singular normal matrix).
   std::size_t fit_fallbacks = 0;
   std::size_t pairs() const { return index.size(); }

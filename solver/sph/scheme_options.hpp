@@ -148,6 +148,19 @@ struct SchemeOptions {
   // lets it for its initial flow, at most this. 1.0 is what W6 needs (0.8
   // still rebuilt once a cycle).
   double skin = 1.0;
+  // Explicit del^2 diffusion nu [m^2/s] (0: none, the default: the cases
+  // are inviscid but for GAL perturbed). Galewsky et al. (2004) run the
+  // unstable jet with nu = 1e5 and the stored T256 reference of that
+  // variant diffuses vorticity, divergence and the free surface g (h + hs)
+  // with it (reference/spectral/dissipation.hpp); without the same term
+  // the SPH run solves another equation than its reference. Adds
+  // nu P (lap_s u) to Du/Dt and nu lap_s (h + hs) to Dh/Dt with the
+  // least-squares Laplacian (solver/sph/diffusion.hpp), whose weights are
+  // computed only when nu > 0: a run without it is unchanged to the bit.
+  // Needs the continuity depth (a summation depth has no place for a depth
+  // tendency) and limits the step to the diffusive one
+  // (Simulation::stable_time_step()).
+  double diffusion = 0.0;
 };
 
 // The default scheme until the least-squares, continuity and remapping

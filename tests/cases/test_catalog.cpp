@@ -222,6 +222,9 @@ TEST(Catalog, WrongTypesAndNonFiniteValuesAreRefused) {
       {"alpha = 0.05", "reference = 1", "[[variants]] 'a': reference must be a string"},
       {"alpha = 0.05", "parameters = { u0 = inf }", "[[variants]] 'a': parameters u0 must be a finite number"},
       {"alpha = 0.05", "output_days = [1, nan]", "[[variants]] 'a': output_days (every element) must be a finite number"},
+      {"alpha = 0.05", "solver = { diffusion = nan }", "variant 'a': solver diffusion must be a finite number"},
+      {"alpha = 0.05", "solver = { diffusion = true }", "variant 'a': solver option 'diffusion' must be a number or a name"},
+      {"alpha = 0.05", "solver = 1.0e5", "variant 'a': solver must be a table"},
       {"u0 = 1.0", "u0 = -inf", "[parameters] u0 must be a finite number, got the number -inf"},
       {"u0 = 1.0", "u0 = \"1.0\"", "[parameters] u0 must be a number, got the string"},
       {"days = 5", "days = inf", "[run] days must be a finite number"},
@@ -278,6 +281,25 @@ TEST(Catalog, SpectralSettingsFollowTheProblemEachVariantIsJudgedBy) {
   EXPECT_FALSE(gal.variants[1].spectral.has_value());
   EXPECT_EQ(gal.spectral.dissipation, "diffusion");
   EXPECT_EQ(gal.spectral.coefficient, 1.0e5);
+}
+
+// GAL's perturbed jet runs the SPH solver with Galewsky's del^2 diffusion,
+// as its T256 reference has it (issue 32 item 5); the unperturbed jet, and
+// every other case and variant, inviscid.
+TEST(Catalog, OnlyGalPerturbedSetsDiffusion) {
+  for (const auto& c : catalog()) {
+    EXPECT_EQ(c.solver_options.count("diffusion"), 0u) << c.id;
+    for (const auto& v : c.variants) {
+      const bool gal_perturbed = c.id == "GAL" && v.name == "perturbed";
+      EXPECT_EQ(v.solver_options.count("diffusion"), gal_perturbed ? 1u : 0u) << c.id << " " << v.name;
+      if (gal_perturbed) {
+        EXPECT_EQ(std::get<double>(v.solver_options.at("diffusion")), 1.0e5);
+        // The same nu as the spectral model's, which makes the reference.
+        EXPECT_EQ(c.spectral.dissipation, "diffusion");
+        EXPECT_EQ(c.spectral.coefficient, 1.0e5);
+      }
+    }
+  }
 }
 
 // [physics] forcing: optional (false unless given), a boolean, only with the

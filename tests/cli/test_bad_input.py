@@ -29,7 +29,7 @@ NOT_A_NUMBER = "is not a number"
 # sphsw run's numeric options: (option, {bad value: message}). Negative and
 # huge values fall outside each option's range (solver/run/run_settings.cpp).
 RANGE = r"must (lie in|be >=)"
-TABLE_OPTIONS = ["particles", "eta", "viscosity", "viscosity-beta", "contact-radius", "contact-strength", "cfl",
+TABLE_OPTIONS = ["particles", "eta", "viscosity", "viscosity-beta", "contact-radius", "contact-strength", "diffusion", "cfl",
                  "skin", "diagnostics-every", "rebalance-every", "days", "checkpoint-every", "jitter",
                  "jitter-seed", "remap-every", "remap-degree"]
 # Numeric options with rows of their own below (a case-dependent range, a list).
@@ -48,7 +48,17 @@ RUN_ROWS += [("run --particles 2.5", ["--particles=2.5"], 2, "--particles must b
              ("run --remap-degree 4", ["--remap-degree=4"], 2, r"--remap-degree must lie in \[1, 3\]"),
              ("run --remap-interpolation cubic", ["--remap-interpolation=cubic"], 2, "remap interpolation"),
              ("run --output-reconstruction cubic", ["--output-reconstruction=cubic"], 2, "output reconstruction"),
-             ("run --scheme papr", ["--scheme=papr"], 2, r"--scheme: no scheme 'papr' \(remapped \| paper \| summation\)")]
+             ("run --scheme papr", ["--scheme=papr"], 2, r"--scheme: no scheme 'papr' \(remapped \| paper \| summation\)"),
+             # the catalog's diffusion of GAL perturbed with a scheme that has no place for it: the catalog
+             # named, and the way out; the same given on the command line, the Simulation's refusal
+             ("run GAL perturbed --depth summation", ["--case=GAL", "--perturbed", "--depth=summation",
+                                                      "--gradient=corrected"], 2,
+              r"the catalog \(.*gal.toml\) sets diffusion = 100000 for GAL perturbed=1, which needs --depth "
+              r"continuity and --gradient least-squares; give --diffusion 0"),
+             ("run --diffusion 1e5 --depth summation", ["--diffusion=1e5", "--depth=summation"], 2,
+              r"--diffusion needs --depth continuity and --gradient least-squares"),
+             ("run --diffusion 1e5 W1", ["--case=W1", "--diffusion=1e5"], 2,
+              "case W1 is advection only: --diffusion acts on the momentum and depth equations")]
 ALPHA = r"alpha must lie in \[0, pi\] for W2"
 RUN_ROWS += [(f"run --alpha {v}", [f"--alpha={v}"], 2, m) for v, m in
              {"nan": NOT_FINITE, "inf": NOT_FINITE, "-5": ALPHA, "1e300": ALPHA, "abc": NOT_A_NUMBER}.items()]

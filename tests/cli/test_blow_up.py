@@ -8,7 +8,9 @@ continues), leaves --out alone and exits 3.
 Two honest ways to blow this solver up, both in the catalog's option space:
 GAL perturbed at 642 particles with the summation scheme (docs/design/solver.md)
 and no viscosity, eta 0.8 and CFL 2 grows NaN before day 1 (also used by
-tests/mpi/test_cases_rank_counts.sh); a
+tests/mpi/test_cases_rank_counts.sh; inviscid, --diffusion 0, as before the
+catalog gave the variant Galewsky's diffusion, which the summation depth
+cannot carry); a
 contact repulsion 100 times the pressure force at CFL 2 throws particles at
 many times the signal speed the step was chosen for, in its first step."""
 import re
@@ -32,7 +34,7 @@ SUMMATION_SCHEME = ["--depth", "summation", "--gradient", "corrected", "--remap-
 
 CASES = {
     "GAL no viscosity (NaN)": (["--case", "GAL", "--perturbed", "--particles", "642", "--cfl", "2", "--viscosity", "0",
-                                "--eta", "0.8", "--days", "6", *SUMMATION_SCHEME], "must be finite"),
+                                "--eta", "0.8", "--days", "6", "--diffusion", "0", *SUMMATION_SCHEME], "must be finite"),
     "contact repulsion (Courant)": (["--case", "W2", "--particles", "642", "--contact-radius", "1.6",
                                      "--contact-strength", "100", "--cfl", "2", "--days", "1"],
                                     r"must stay below 2 x --cfl 2"),

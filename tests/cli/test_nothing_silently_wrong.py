@@ -211,7 +211,8 @@ def test_radial_velocity_refused(sphsw, good_run, tmp_path):
 # now names the option that may change, and that restart runs.
 def test_last_good_hint_is_truthful(sphsw, tmp_path):
     out = tmp_path / "run.nc"
-    p = sphsw_run(sphsw, GAL_NAN + ["--perturbed", "-q", "--out", str(out)])
+    # --diffusion 0: the perturbed variant's catalog diffusion needs the continuity depth
+    p = sphsw_run(sphsw, GAL_NAN + ["--perturbed", "--diffusion", "0", "-q", "--out", str(out)])
     assert p.returncode == 3, p.stderr
     last_good = f"{out}.last-good.nc"
     assert f"(--restart {last_good} --cfl C with C below 2 continues it; the same options blow up again" in p.stderr

@@ -188,6 +188,44 @@ TEST(InstructionSets, BatchedFitFallsBackAsTheOneParticleFit) {
   EXPECT_GE(g.fit_fallbacks, static_cast<std::size_t>(few + many));
 }
 
+TEST(LaplacianWeights, LeaveTheGradientWeightsAndAreTheSameInOneSweepAndOnEverySet) {
+  // The Laplacian weights of --diffusion come from the gradient's fits
+  // solved again: asking for them must leave g_ij and the fallbacks to the
+  // bit (a run with diffusion differs from one without by its diffusion
+  // alone), the sweep's must be the two passes' and every instruction set's
+  // the baseline's, to the bit. Without them nothing is stored. Support 2 H
+  // and 1.2 H (fallbacks, whose weights come from the one-particle fit).
+  for (double support : {2.0, 1.2}) {
+    const Arrangement s = disordered_set(2562, support);
+    PairGeometry plain, two, one;
+    pair_weights(s.p, s.list, *s.kernel, a, plain);
+    two = plain;
+    least_squares_gradient_weights(s.p, a, s.H, 3, plain);
+    least_squares_gradient_weights(s.p, a, s.H, 3, two, true);
+    pair_and_gradient_weights(s.p, s.list, *s.kernel, a, s.H, 3, one, nullptr, true);
+    EXPECT_TRUE(plain.lap.empty());
+    ASSERT_EQ(two.lap.size(), two.pairs());
+    for (const PairGeometry* g : {&two, &one}) {
+      EXPECT_TRUE(same_bits(g->gx, plain.gx) && same_bits(g->gy, plain.gy) && same_bits(g->gz, plain.gz))
+          << support;
+      EXPECT_EQ(g->fit_fallbacks, plain.fit_fallbacks) << support;
+    }
+    EXPECT_TRUE(same_bits(one.lap, two.lap)) << support;
+    std::size_t nonzero = 0;
+    for (double x : two.lap) nonzero += x != 0;
+    EXPECT_GT(nonzero, two.pairs() / 2) << support;
+    if (support < 2) {
+      EXPECT_GT(two.fit_fallbacks, 100u); // the fallbacks are tested
+    }
+    for (InstructionSet set : available_instruction_sets()) {
+      PairGeometry g;
+      pair_weights(s.p, s.list, *s.kernel, a, g, set);
+      least_squares_gradient_weights(s.p, a, s.H, 3, g, set, true);
+      EXPECT_TRUE(same_bits(g.lap, two.lap)) << name(set) << " " << support;
+    }
+  }
+}
+
 TEST(PairWeights, AreTheDepthPassPairsAndCompleteToItsGeometry) {
   // pair_weights() leaves out c_ij, q_ij and the depth sum; the pairs and
   // W_ij, and after complete_pair_geometry() c_ij and q_ij, must be

@@ -11,6 +11,7 @@
 #include "solver/sph/pair_geometry.hpp"
 #include "solver/sph/gradient_weights.hpp"
 #include "solver/sph/divergence.hpp"
+#include "solver/sph/diffusion.hpp"
 #include "solver/sph/pair_forces.hpp"
 #include "solver/sph/twicing.hpp"
 #include "solver/sph/disorder.hpp"
@@ -50,7 +51,7 @@ struct OperatorSetup {
 // Particles of the set, optionally each moved by 'jitter' spacings in a
 // random tangent direction (a disordered arrangement), with u = velocity(n).
 template <class Velocity>
-OperatorSetup make_setup(std::size_t n, double jitter, Velocity velocity) {
+OperatorSetup make_setup(std::size_t n, double jitter, Velocity velocity, bool laplacian = false) {
   OperatorSetup s;
   const auto pts = quasi_uniform_points(n, PointSetKind::automatic);
   const double spacing = a * std::sqrt(4 * std::numbers::pi / static_cast<double>(n));
@@ -75,7 +76,7 @@ OperatorSetup make_setup(std::size_t n, double jitter, Velocity velocity) {
   s.list.build(s.p, s.kernel->support(), 0.3, a);
   std::vector<double> unused;
   summation_depth(s.p, s.list, *s.kernel, a, s.geometry, unused);
-  least_squares_gradient_weights(s.p, a, s.H, 3, s.geometry);
+  least_squares_gradient_weights(s.p, a, s.H, 3, s.geometry, laplacian);
   return s;
 }
 
@@ -330,5 +331,101 @@ TEST(OutputReconstruction, TwicingRemovesTheSmoothingBias) {
     // it does not. Measured: regular 2.96e-3 / 3.30e-4 (9.0x), 10 % jitter
     // 3.23e-3 / 1.04e-3 (3.1x); bounds at about half those gains.
     EXPECT_LT(twiced, plain / (jitter == 0 ? 4 : 2)) << plain << " " << twiced;
+  }
+}
+
+namespace {
+// Spherical harmonics of degree 2 and 3 (harmonic homogeneous polynomials
+// restricted to the unit sphere): lap_s Y_l = -l (l + 1) Y_l / a^2.
+double y2(const Vec3& n) { return n.x() * n.y(); }
+double y3(const Vec3& n) { return n.x() * n.y() * n.z(); }
+// Their surface gradients on the unit sphere (the tangent part of the R^3
+// gradient of the same polynomial).
+Vec3 grad_y2(const Vec3& n) { return tangent_part(Vec3(n.y(), n.x(), 0), n); }
+Vec3 grad_y3(const Vec3& n) { return tangent_part(Vec3(n.y() * n.z(), n.x() * n.z(), n.x() * n.y()), n); }
+
+// rms over particles of |lap_s f_i - exact| / rms |exact| for
+// f = Y2 + Y3 (+ 0.2 sin 3x, not an eigenfunction: its lap_s from the
+// formula for a function of n through the R^3 derivatives,
+// lap_s F = lap F - 2 n . grad F - n^T (Hess F) n on the unit sphere).
+double scalar_laplacian_error(std::size_t n, double jitter) {
+  const OperatorSetup s = make_setup(n, jitter, zero_velocity, true);
+  std::vector<double> f(s.p.size()), lap;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    const Vec3 q = s.p.position(i) / a;
+    f[i] = y2(q) + y3(q) + 0.2 * std::sin(3 * q.x());
+  }
+  surface_laplacian(s.p, s.geometry, f, lap);
+  double err = 0, norm = 0;
+  for (std::size_t i = 0; i < s.p.owned; ++i) {
+    const Vec3 q = s.p.position(i) / a;
+    // F = 0.2 sin 3x: lap F = -1.8 sin 3x, grad F = (0.6 cos 3x, 0, 0),
+    // Hess F = diag(-1.8 sin 3x, 0, 0).
+    const double sine = 0.2 * std::sin(3 * q.x());
+    const double lap_sine = -9 * sine - 2 * q.x() * 0.6 * std::cos(3 * q.x()) + 9 * sine * q.x() * q.x();
+    const double exact = (-6 * y2(q) - 12 * y3(q) + lap_sine) / (a * a);
+    err += std::pow(lap[i] - exact, 2);
+    norm += exact * exact;
+  }
+  return std::sqrt(err / norm);
+}
+
+// The velocity's diffusion P(lap_s u_cart) of a tangent field with a
+// divergent and a rotational part of different degrees, u = U (grad_s Y2 +
+// n x grad_s Y3), against its Hodge vector Laplacian
+// grad(div u) - curl(curl u) = -U (6 grad_s Y2 + 12 n x grad_s Y3) / a^2;
+// rms relative error. Also the largest sum_j |L_ij| H^2 (the diffusive
+// step's constant, Simulation::diffusive_time_step()).
+constexpr double U = 20.0; // [m/s]
+double vector_laplacian_error(std::size_t n, double jitter, double* largest_weight_sum = nullptr) {
+  auto u = [](const Vec3& q) -> Vec3 { return U * (grad_y2(q) + q.cross(grad_y3(q))); };
+  const OperatorSetup s = make_setup(n, jitter, u, true);
+  std::vector<double> ax(s.p.owned, 0.0), ay(s.p.owned, 0.0), az(s.p.owned, 0.0);
+  add_velocity_diffusion(s.p, s.geometry, 1.0, a, ax, ay, az);
+  double err = 0, norm = 0, largest = 0;
+  for (std::size_t i = 0; i < s.p.owned; ++i) {
+    const Vec3 q = s.p.position(i) / a;
+    const Vec3 exact = -U * (6 * grad_y2(q) + 12 * q.cross(grad_y3(q))) / (a * a);
+    err += (Vec3(ax[i], ay[i], az[i]) - exact).squaredNorm();
+    norm += exact.squaredNorm();
+    double sum = 0;
+    for (std::size_t k = s.geometry.start[i]; k < s.geometry.start[i + 1]; ++k) sum += std::abs(s.geometry.lap[k]);
+    largest = std::max(largest, sum * s.H * s.H);
+  }
+  if (largest_weight_sum) *largest_weight_sum = largest;
+  return std::sqrt(err / norm);
+}
+} // namespace
+
+TEST(LeastSquaresLaplacian, SecondOrderForAScalarOrderedOrNot) {
+  // The cubic fit's second derivatives: O(H^2). On the quasi-uniform set
+  // and with 30 % of the spacing at random (where an SPH Laplacian is not
+  // consistent). Measured 5.29e-3, 1.33e-3 (order 1.99) on both; the bound
+  // 1.7 fails for a first-order operator, and 2.7e-3 is twice the fine error.
+  for (double jitter : {0.0, 0.3}) {
+    const double e1 = scalar_laplacian_error(2562, jitter), e2 = scalar_laplacian_error(10242, jitter);
+    EXPECT_GT(order(e1, e2), 1.7) << jitter << ": " << e1 << " " << e2;
+    EXPECT_LT(e2, 2.7e-3) << jitter;
+  }
+}
+
+TEST(LeastSquaresLaplacian, VelocityDiffusionIsTheHodgeLaplacian) {
+  // P(lap_s u_cart) converges to grad(div u) - curl(curl u) at second order
+  // for a field whose divergent (degree 2) and rotational (degree 3) parts
+  // have different eigenvalues: a projector or curvature term amiss leaves
+  // an error of O(1) that does not fall with H (e.g. the rough Laplacian,
+  // which differs by u / a^2: 1/6 to 1/12 of the field's). Measured
+  // 4.96e-3, 1.25e-3 (order 1.99) ordered and disordered alike; the bound
+  // on the fine error is twice it. The largest sum_j |L_ij| H^2, the
+  // diffusive step's constant, measured 4.0 ordered and 5.3 disordered.
+  for (double jitter : {0.0, 0.3}) {
+    double c1 = 0, c2 = 0;
+    const double e1 = vector_laplacian_error(2562, jitter, &c1), e2 = vector_laplacian_error(10242, jitter, &c2);
+    std::printf("largest sum_j |L_ij| H^2: %.2f at N = 2562, %.2f at N = 10242 (jitter %.1f)\n", c1, c2, jitter);
+    EXPECT_GT(order(e1, e2), 1.7) << jitter << ": " << e1 << " " << e2;
+    EXPECT_LT(e2, 2.5e-3) << jitter;
+    // The step's limit, 0.5 / (nu max sum |L_ij|), stays above H^2 / (20 nu)
+    // on these sets (docs/design/method.md, "Diffusion").
+    EXPECT_LT(c2, 10.0) << jitter;
   }
 }

@@ -73,6 +73,14 @@ TEST(RunSettings, AttributesRecordEveryRecordedOptionAndRestoreIt) {
   EXPECT_EQ(restored.simulation.scheme.viscosity_switch, ViscositySwitch::balsara);
   EXPECT_EQ(restored.diagnostics_every, 7);
   EXPECT_THROW(restore_settings(restored, a, "run.nc", {{"cfl", 0.4}}), std::invalid_argument);
+  // A file from before --diffusion existed (no attribute) ran inviscid: its
+  // restart takes the default, 0; a file that records it keeps its value.
+  a.numbers["diffusion"] = 1e5;
+  restore_settings(restored, a, "run.nc", {});
+  EXPECT_EQ(restored.simulation.scheme.diffusion, 1e5);
+  a.numbers.erase("diffusion");
+  restore_settings(restored, a, "run.nc", {});
+  EXPECT_EQ(restored.simulation.scheme.diffusion, 0.0);
   a.numbers.erase("skin");
   EXPECT_THROW(restore_settings(restored, a, "run.nc", {}), std::runtime_error);
 }

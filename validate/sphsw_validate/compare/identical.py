@@ -39,7 +39,7 @@ def same_files(b: dict, h: dict):
 # solver itself runs with its defaults), which the reader must know.
 SETTING_ATTRIBUTES = ("eta", "cfl", "kernel", "pressure_gradient", "viscosity_alpha",
                       "viscosity_beta", "viscosity_switch", "particle_set", "contact_radius",
-                      "contact_strength", "skin", "diagnostics_every")
+                      "contact_strength", "skin", "diagnostics_every", "diffusion")
 
 
 def settings_note(b: dict, h: dict) -> str | None:
