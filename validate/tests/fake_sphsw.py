@@ -6,11 +6,16 @@ references), `run` and `reference` write small files of the file contract
 FAKE_SPHSW, e.g. `W3=crash,W2=sleep:3`:
 
     crash       print an error line and exit 1, no file
-    unstable    print an error line and exit 3 (sphsw's "stopped as unstable")
+    unstable    blow up as sphsw does (exit 3): its "sphsw: unstable: step 7, day 0.5:
+                ..." line, and OUT.last-good.nc (completed = 0, `incomplete`)
+    S:how       the same, only for a run with --scheme S (e.g. paper:unstable)
     sleep:S     sleep S seconds, then write the run file as usual
 
 Each `run` writes its pid to $FAKE_SPHSW_PIDS/<pid> when that is set, so a
 test can check that no run outlives its campaign.
+
+`run --help` lists --scheme and --run-digest unless FAKE_SPHSW_OLD=1 (a
+solver before 190bf6f: no --scheme; its runs then refuse --scheme, exit 2).
 
 `cases --json --catalog DIR` prints DIR/catalog.json when there is one (a
 test's own catalog, as --cases-dir gives it); a run reads the same file
@@ -52,12 +57,19 @@ def catalog(folder):
     return CATALOG
 
 
-def behaviour(case):
+def behaviour(case, scheme=None):
+    """This run's behaviour: FAKE_SPHSW's CASE=how; how = "S:what" only for a run
+    of --scheme S (a run of another scheme, or of the default, behaves normally)."""
     for item in os.environ.get("FAKE_SPHSW", "").split(","):
         if "=" in item:
             k, v = item.split("=", 1)
             if k.strip().upper() == case.upper():
-                return v.strip()
+                v = v.strip()
+                if ":" in v and v.split(":", 1)[0] not in ("sleep",):
+                    want, v = v.split(":", 1)
+                    if want != scheme:
+                        continue
+                return v
     return ""
 
 
@@ -65,6 +77,11 @@ def main():
     if sys.argv[1:3] == ["cases", "--json"]:
         folder = sys.argv[4] if sys.argv[3:4] == ["--catalog"] else None
         print(json.dumps(catalog(folder)))
+        return 0
+    old = os.environ.get("FAKE_SPHSW_OLD") == "1"
+    if sys.argv[1:3] == ["run", "--help"]:
+        print("usage: sphsw run [options]\n  --case ID\n  --out FILE\n  --run-digest HEX"
+              + ("" if old else "\n  --scheme NAME=remapped"))
         return 0
     p = argparse.ArgumentParser()
     p.add_argument("command")
@@ -77,8 +94,12 @@ def main():
     p.add_argument("--out")
     p.add_argument("--variant")
     p.add_argument("--run-digest", help="stored as the attribute run_digest")
+    p.add_argument("--scheme")
     a, extra = p.parse_known_args()
-    how = behaviour(a.case)
+    if a.scheme and old:
+        print("sphsw: error: unknown option --scheme", file=sys.stderr)
+        return 2
+    how = behaviour(a.case, a.scheme)
     if a.command == "run":
         if os.environ.get("FAKE_SPHSW_PIDS"):
             Path(os.environ["FAKE_SPHSW_PIDS"], str(os.getpid())).write_text(a.out)
@@ -86,7 +107,21 @@ def main():
             print("sphsw: error: a fake crash", file=sys.stderr)
             return 1
         if how == "unstable":
-            print("sphsw: error: unstable at step 7, day 0.5: h <= 0 at particle 3",
+            import numpy as np
+            from tests import synthetic as syn
+            th, _ = syn.lat_lon_mesh()
+            fl = {"h": np.broadcast_to(1000 + 0 * th, (1,) + th.shape).copy(),
+                  "u": np.zeros((1,) + th.shape), "v": np.zeros((1,) + th.shape)}
+            why = "step 7, day 0.5: particle 3: depth h = -3 (must be > 0)"
+            last = a.out + ".last-good.nc"
+            syn.write(last, [0.43], fl, attrs=syn.run_attrs(
+                case=a.case, resolution=f"N{a.particles}", run_days=0.43, completed=0,
+                incomplete=f"the run blew up at {why}; this is the last state that passed "
+                           f"the stability check"),
+                diag=syn.diagnostics(days=0.43))
+            print(f"sphsw: unstable: {why}; the last good state (step 6, day 0.43) is in "
+                  f"{last} (--restart {last} --cfl C with C below 0.4 continues it; the same "
+                  f"options blow up again at the same step); nothing written to {a.out}",
                   file=sys.stderr)
             return 3
         if how.startswith("sleep:"):

@@ -37,6 +37,7 @@ variants = "first"
 ladder = [642]
 days = 0.2
 spectral = []
+schemes = ["paper"]
 """
 
 
@@ -63,7 +64,9 @@ def test_report_and_metrics_exist_and_agree(smoke):
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     m = json.loads((rep / "metrics.json").read_text())
     assert {r["case"] for r in m["runs"]} == {"W2", "LSB"}
-    assert m["overall"] == {"status": "PASS", "run_counts": {"PASS": 2}, "failing_cases": []}
+    # the default's two runs judged, the paper scheme's two beside them measured
+    assert m["overall"] == {"status": "PASS", "run_counts": {"PASS": 2}, "failing_cases": [],
+                            "measured_run_counts": {"PASS": 2}}
     assert "Overall: **PASS**" in (rep / "index.md").read_text()
     assert all(r["status"] == "PASS" and r["resolution"] == "N642" for r in m["runs"])
     md = (rep / "index.md").read_text()
@@ -71,7 +74,8 @@ def test_report_and_metrics_exist_and_agree(smoke):
     # every run's l2(h) as printed in the report is metrics.json's
     for r in m["runs"]:
         cell = f"{r['l2_h']:.3e}"
-        assert re.search(rf"\| {r['case']} \| {re.escape(r['variant'])} \| sph \| N642 \|.*{cell}", md)
+        series = "SPH paper" if r["scheme"] else "SPH remapped"
+        assert re.search(rf"\| {r['case']} \| {re.escape(r['variant'])} \| {series} \| N642 \|.*{cell}", md)
         assert cell in html
     for s in m["cases"]:
         if s["status"] != "SKIP":
@@ -85,6 +89,32 @@ def test_report_and_metrics_exist_and_agree(smoke):
     assert m["campaign"]["commit"] in md and "Provenance" in md
     assert "data:image/png;base64," in html  # self-contained
     assert "PASS:" in p.stdout and "W2" in p.stdout and "report:" in p.stdout
+
+
+def test_the_paper_scheme_runs_beside_the_default_measured_not_judged(smoke):
+    """Issue 34: the tier's `schemes` runs `sphsw run --scheme paper` in its own
+    folders, scored, in the speed plot as its own series, never judged."""
+    tmp, _, _ = smoke
+    rep = tmp / "reports" / "test"
+    m = json.loads((rep / "metrics.json").read_text())
+    paper = [r for r in m["runs"] if r["scheme"] == "paper"]
+    default = [r for r in m["runs"] if r["scheme"] is None]
+    assert len(paper) == len(default) == 2
+    for r in paper:
+        assert r["judged"] is False and r["status"] == "PASS" and r["l2_h"] > 0
+        assert "--scheme paper" in r["command"] and Path(r["run_folder"]).parent.name == "paper"
+        assert r["provenance"]["scheme"] == "paper" and r["thresholds"] == {}
+        with netCDF4.Dataset(rep / r["run_file"]) as d:
+            assert d.getncattr("scheme") == "paper" and int(d.getncattr("remap_every")) == 0
+    for r in default:
+        assert r["judged"] is True and "--scheme" not in r["command"]
+        assert r["provenance"]["scheme"] == "remapped"
+    from sphsw_validate.report import figures
+    series = {k for p in figures.speed_points(m["runs"]).values() for k in p["methods"]}
+    assert series == {"SPH remapped", "SPH paper"}
+    md = (rep / "index.md").read_text()
+    assert "## Schemes" in md and "| W2 | alpha=0 | paper | N642 |" in md
+    assert "PASS (measured)" in md and "not a purely Lagrangian" in md
 
 
 def test_rerun_skips_finished_runs(smoke):
@@ -155,12 +185,18 @@ def test_tiers_file_plans_every_available_case():
     runs, skipped = plan.plan(entries, tiers["smoke"], Path("/nonexistent"), None, False)
     avail = {c["id"] for c in entries if c["available"]}
     assert {r.case for r in runs} == avail
-    assert {s["case"] for s in skipped} == {c["id"] for c in entries} - avail
+    assert {s["case"] for s in skipped if not s.get("scheme")} == {c["id"] for c in entries} - avail
+    # the paper scheme beside the default on every case but the forced W4
+    # (sphsw refuses a summation depth with a depth source), which says why
+    assert [(s["case"], s["scheme"]) for s in skipped if s.get("scheme")] == [("W4", "paper")]
+    assert {r.case for r in runs if r.scheme == "paper"} == avail - {"W4"}
     for r in runs:   # smallest rung, first output day
         c = catalog.entry(entries, r.case)
         assert r.n == c["ladder"][0]
         assert r.days == c["variants"][0]["output_days"][0]
-        assert r.folder.parent.name == c["variants"][0]["slug"]
+        variant_folder = r.folder.parent.parent if r.scheme else r.folder.parent
+        assert variant_folder.name == c["variants"][0]["slug"]
+        assert r.folder.parent.name == r.scheme or not r.scheme
 
     # the same folder names from a solver whose catalog JSON has no slug yet
     for c in entries:
@@ -169,6 +205,11 @@ def test_tiers_file_plans_every_available_case():
     std, _ = plan.plan(entries, tiers["standard"], Path("/nonexistent"), None, False)
     for cid in avail:
         assert len({r.n for r in std if r.case == cid}) == 3
+        # the paper scheme's ladder is the default's, rung for rung and day for day
+        if cid != "W4":
+            assert sorted((r.n, r.days) for r in std if r.case == cid and r.scheme == "paper") \
+                == sorted((r.n, r.days) for r in std if r.case == cid and r.method == "sph"
+                          and r.scheme is None)
     # the spectral model as a second method exactly where the catalog says it runs
     with_spectral, _ = plan.plan(entries, tiers["smoke"], Path("/nonexistent"), None, True)
     assert {r.case for r in with_spectral if r.method == "spectral"} == \
@@ -254,7 +295,8 @@ def test_progress_lines_count_runs_and_give_an_eta(smoke):
     """Issue 14: a line per finished run, `[k/n] STATUS ... ETA ...`."""
     _, p, _ = smoke
     lines = [x for x in p.stdout.splitlines() if re.match(r"\s+\[\d+/\d+\] ", x)]
-    assert [re.match(r"\s+\[(\d+)/(\d+)\]", x).groups() for x in lines] == [("1", "2"), ("2", "2")], p.stdout
+    assert [re.match(r"\s+\[(\d+)/(\d+)\]", x).groups() for x in lines] == \
+        [(str(k), "4") for k in range(1, 5)], p.stdout
     assert all(re.search(r"ETA (\?|\d+s|\d+m\d\ds|\d+h\d\dm)$", x) for x in lines), lines
     assert lines[-1].endswith("ETA 0s")
 

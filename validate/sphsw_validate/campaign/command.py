@@ -154,6 +154,9 @@ def prepare(a) -> Setup:
         options.unknown_cases(cases, entries)
     runs, skipped = plan.plan(entries, tier, runs_root, cases, spectral_ok, particles, days,
                               a.max_particles)
+    runs, skipped, why = without_unknown_schemes(runs, skipped, sphsw)
+    if why:
+        notes.append(why)
     if not runs:
         raise ValidationError("the tier selects no runs")
     if batch is not None:
@@ -161,6 +164,24 @@ def prepare(a) -> Setup:
     return Setup(tier, sphsw, spectral, spectral_ok, notes, cores, ranks, jobs, launcher, full,
                  key, dirty, runs_root, campaign_id, Path(a.report_dir).resolve() / campaign_id,
                  cases_dir, runs, skipped, batch)
+
+
+def without_unknown_schemes(runs: list[Run], skipped: list[dict], sphsw: Path,
+                            takes=execute.takes_option) -> tuple[list[Run], list[dict], str | None]:
+    """The runs of scheme presets left out when the solver has no --scheme (one
+    before 190bf6f, as validate compare runs on an older revision): each listed
+    as skipped, "not available" with the reason; (runs, skipped, a note or None)."""
+    named = [r for r in runs if r.scheme]
+    if not named or takes(sphsw, "--scheme"):
+        return runs, skipped, None
+    schemes = sorted({r.scheme for r in named})
+    why = (f"not available: {sphsw} has no --scheme (a solver before 190bf6f, which had "
+           f"only its default scheme)")
+    skipped = skipped + [{"case": r.case, "scheme": r.scheme, "n": r.n, "days": r.days,
+                          "variant": r.variant["name"], "reason": f"{r.label}: {why}"}
+                         for r in named]
+    note = (f"the {', '.join(schemes)} scheme's {len(named)} runs are {why}")
+    return [r for r in runs if not r.scheme], skipped, note
 
 
 def announce(s: Setup, tier_name: str, log) -> None:

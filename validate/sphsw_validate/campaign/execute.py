@@ -24,7 +24,10 @@ overwritten: it is moved aside to <folder>@<its digest12> (or
 @undigested-N), and a folder moved aside earlier whose digest is this
 run's is moved back and reused. A run.nc
 that is not the file its run wrote (another sha256) is not reused but
-reported (ERROR, "changed since its run wrote it"). Analytic references are
+reported (ERROR, "changed since its run wrote it"). A run of a measured
+scheme (tiers.toml `schemes`) that blew up (exit status 3, its last good
+state in run.nc.last-good.nc) is reused the same way: the blow-up is that
+scheme's result for those inputs. Analytic references are
 made with `sphsw reference` per variant, named by their own digest
 (reference_<days>d-<digest12>.nc next to the variant's run folders, with a
 .json recording its digest and sha256), so a reference of other output
@@ -51,6 +54,9 @@ from pathlib import Path
 from ..errors import ValidationError
 from ..files import integrity
 from .planned_run import Run, days_csv, exact, fmt_days, variant_args
+
+# sphsw's exit status for a run it stopped as unstable (NaN, h <= 0, ...).
+EXIT_UNSTABLE = 3
 
 # --ranks R > 1: SPH runs are started as `<launcher> -n R sphsw run ...`.
 MPI_LAUNCHERS = ("mpirun", "mpiexec")
@@ -267,6 +273,7 @@ class Runner:
             return [str(self.sphsw), "run", "-q", "--case", r.case, *variant_args(r.variant),
                     "--particles", str(r.n), "--days", exact(r.days),
                     "--output-days", days_csv(r.output_days), "--out", str(out),
+                    *(["--scheme", r.scheme] if r.scheme else []),
                     *r.extra_args, *checkpoint_args(r)]
         return [str(self.spectral), "run", "-q", "--threads", "1", "--case", r.case,
                 *variant_args(r.variant), "--truncation", str(r.n),
@@ -280,12 +287,7 @@ class Runner:
         with self.lock:
             if key in self.digest_options:
                 return self.digest_options[key]
-        try:
-            p = subprocess.run([key, "run", "--help"], capture_output=True, text=True,
-                               timeout=60, env=self.env())
-            ok = "--run-digest" in p.stdout + p.stderr
-        except (OSError, subprocess.SubprocessError):
-            ok = False
+        ok = takes_option(program, "--run-digest", self.env())
         with self.lock:
             self.digest_options[key] = ok
         return ok
@@ -327,6 +329,12 @@ class Runner:
         key = shlex.join(cmd)
         with self.lock:   # folders of other inputs moved aside, one matching moved back
             rec = self.claim(r.folder, digest)
+        if rec is not None and not self.force and r.measured_only \
+                and rec.get("exit_status") == EXIT_UNSTABLE and last_good_file(r).exists():
+            # a measured scheme's blow-up is its result (bitwise the same for the
+            # same inputs): reused like a finished run, not run again each campaign
+            rec["reused"] = True
+            return rec
         if rec is not None and not self.force and rec.get("exit_status") == 0 \
                 and r.run_file.exists():
             rec["reused"] = True
@@ -345,6 +353,7 @@ class Runner:
         # renamed), with the attributes completed and run_days.
         if r.run_file.exists():
             r.run_file.unlink()
+        last_good_file(r).unlink(missing_ok=True)   # an earlier attempt's, if any
         self.log(f"  run   {r.label}")
         done = self.execute(r, cmd, digest)
         status = done.pop("exit_status")
@@ -423,7 +432,7 @@ class Runner:
         inputs = {"program_sha256": integrity.program_sha256(self.sphsw),
                   "case_sha256": integrity.digest_of(case), "arguments": ["<program>", *cmd[1:]]}
         digest = integrity.digest_of(inputs)
-        path = r.folder.parent / f"{base}-{digest[:12]}.nc"
+        path = (r.reference_folder or r.folder.parent) / f"{base}-{digest[:12]}.nc"
         side = path.with_suffix(".json")
         with self.lock:
             lock = self.ref_locks.setdefault(str(path), threading.Lock())
@@ -457,6 +466,24 @@ class Runner:
 
     def force_ref(self, path: Path) -> bool:
         return self.force and str(path) not in self.made
+
+
+def takes_option(program: Path, option: str, env: dict | None = None) -> bool:
+    """Whether `program run --help` lists `option` (--run-digest since issue 37,
+    --scheme since 190bf6f: validate compare runs older solvers)."""
+    try:
+        p = subprocess.run([str(program), "run", "--help"], capture_output=True, text=True,
+                           timeout=60, env=env if env is not None else run_env())
+        return option in p.stdout + p.stderr
+    except (OSError, subprocess.SubprocessError):
+        return False
+
+
+def last_good_file(r: Run) -> Path:
+    """The last state that passed the stability check of a run that blew up
+    (sphsw exit status 3: OUT.last-good.nc, a run file with completed = 0 and
+    the attribute `incomplete` saying where it blew up)."""
+    return r.run_file.with_name(r.run_file.name + ".last-good.nc")
 
 
 def read_record(folder: Path) -> dict | None:

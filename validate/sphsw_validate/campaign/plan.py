@@ -7,16 +7,53 @@ lengths, output days, reference kinds, ladders and spectral support come
 from the catalog (catalog.py). Run folders:
 
     <runs>/<CASE>/<variant slug>/<N2562|T42>_<days>d/
+    <runs>/<CASE>/<variant slug>/<scheme>/N2562_<days>d/
+
+The second are the runs of the tier's `schemes` (sphsw's scheme presets
+other than its default, e.g. "paper"): the same ladder, days and output
+days as the default's SPH runs, each preset a ladder of its own.
 """
 
 from __future__ import annotations
 
+import re
 import tomllib
 from pathlib import Path
 
 from ..locations import PACKAGE_DIR
+from ..errors import ValidationError
 from . import run_groups
 from .planned_run import Run, fmt_days, output_days_for, variant_slug
+
+SCHEME_NAME = r"[a-z][a-z0-9-]*"
+
+
+def tier_schemes(s: dict, where: str) -> list[str]:
+    """The tier's `schemes` (a list of preset names) for a case, less the ones
+    its `skip_schemes` leaves out."""
+    schemes = s.get("schemes", [])
+    if not isinstance(schemes, list) or not all(isinstance(x, str) and re.fullmatch(SCHEME_NAME, x)
+                                                 for x in schemes):
+        raise ValidationError(f"tiers.toml {where}: schemes = {schemes!r} is not a list of "
+                              f"scheme names (e.g. [\"paper\"], sphsw run --help)")
+    if len(set(schemes)) != len(schemes):
+        raise ValidationError(f"tiers.toml {where}: schemes = {schemes!r} repeats a name")
+    return [x for x in schemes if x not in (s.get("skip_schemes") or {})
+            or isinstance((s.get("skip_schemes") or {})[x], dict)]
+
+
+def scheme_skipped_for(s: dict, scheme: str, variant: dict) -> str | None:
+    """Why the case's `skip_schemes` leaves the scheme out of this variant, or
+    None. A value is the reason (the whole case), or a table
+    { variants = ["perturbed"], why = "..." } naming the variants left out."""
+    entry = (s.get("skip_schemes") or {}).get(scheme)
+    if isinstance(entry, dict):
+        names = entry.get("variants")
+        if not isinstance(names, list) or not isinstance(entry.get("why"), str):
+            raise ValidationError(f"tiers.toml: skip_schemes.{scheme} = {entry!r} needs variants = [names] "
+                                  f"and why = \"...\"")
+        return entry["why"] if variant.get("name") in names else None
+    return entry
 
 TIERS_FILE = PACKAGE_DIR / "tiers.toml"
 
@@ -78,8 +115,28 @@ def plan(catalog: list[dict], tier: dict, runs_root: Path, cases: list[str] | No
                 dn = min(d, by_n.get(int(n), d))
                 runs.append(Run(cid, v, "sph", int(n), dn, output_days_for(v, dn),
                                 vfolder / f"N{int(n)}_{fmt_days(dn)}d", v["reference"], c))
+            # each scheme preset of the tier: the same rungs and days, its own folders
+            for scheme in tier_schemes(s, f"tier {cid}"):
+                if scheme_skipped_for(s, scheme, v):
+                    continue
+                for n in ladder:
+                    dn = min(d, by_n.get(int(n), d))
+                    runs.append(Run(cid, v, "sph", int(n), dn, output_days_for(v, dn),
+                                    vfolder / scheme / f"N{int(n)}_{fmt_days(dn)}d",
+                                    v["reference"], c, scheme=scheme, reference_folder=vfolder))
             if spectral_available and c.get("spectral"):
                 for t in s.get("spectral", []) if not particles else []:
                     runs.append(Run(cid, v, "spectral", int(t), d, output_days_for(v, d),
                                     vfolder / f"T{int(t)}_{fmt_days(d)}d", v["reference"], c))
+        for scheme, why in (s.get("skip_schemes") or {}).items():
+            if scheme in s.get("schemes", []):
+                if isinstance(why, dict):
+                    for name in why.get("variants", []):
+                        if any(v.get("name") == name for v in vs):
+                            skipped.append({"case": cid, "scheme": scheme, "variant": name,
+                                            "reason": f"the {scheme} scheme is left out of variant {name}: "
+                                                      f"{why['why']}"})
+                    continue
+                skipped.append({"case": cid, "scheme": scheme,
+                                "reason": f"the {scheme} scheme is left out of this case: {why}"})
     return runs, skipped

@@ -3,6 +3,14 @@ its days and variant are written on the programs' command lines and in its
 folder's name (plan.py and run_groups.py make them, execute.py runs them):
 
     <runs>/<CASE>/<variant slug>/<N2562|T42>_<days>d/
+    <runs>/<CASE>/<variant slug>/<scheme>/N2562_<days>d/   (an SPH run of a named
+                                          scheme preset, `sphsw run --scheme NAME`)
+
+A run of the solver's default scheme gives no --scheme (its folder, command
+and run digest are those of the runs made before the presets existed, so
+they are reused); a run of another preset (tiers.toml `schemes`, e.g. the
+seed paper's purely Lagrangian `paper`) is measured beside it, never judged
+by the catalog's thresholds, which are set for the default (run_status.py).
 """
 
 from __future__ import annotations
@@ -10,6 +18,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from ..metrics.verdict import series_name
 
 # Run lengths and output days are catalog numbers or tier numbers, not
 # accumulated times: they agree exactly or differ by far more than this.
@@ -33,6 +43,20 @@ class Run:
     group: str | None = None
     extra_args: list[str] = field(default_factory=list)
     reference_run: "Run | None" = None
+    # The scheme preset of an SPH run (`sphsw run --scheme NAME`); None: the
+    # solver's default, no --scheme on the command line.
+    scheme: str | None = None
+    # Where the variant's analytic reference goes (default: the folder's parent).
+    reference_folder: Path | None = None
+
+    @property
+    def measured_only(self) -> bool:
+        """A run of a named (non-default) scheme: scored, not judged."""
+        return self.scheme is not None
+
+    @property
+    def series(self) -> str:
+        return series_name(self.method, self.scheme)
 
     @property
     def resolution(self) -> str:
@@ -44,7 +68,8 @@ class Run:
 
     @property
     def label(self) -> str:
-        return f"{self.case} {self.variant['name']} {self.resolution} {fmt_days(self.days)}d"
+        scheme = f" {self.scheme}" if self.scheme else ""
+        return f"{self.case} {self.variant['name']} {self.resolution}{scheme} {fmt_days(self.days)}d"
 
     def cost_estimate(self) -> float:
         """Relative cost for scheduling (largest first)."""

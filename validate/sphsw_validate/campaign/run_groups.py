@@ -14,6 +14,11 @@ Keys of a group ([[tiers.T.groups]]):
     particles    particle counts of the SPH runs
     options      solver options the runs add, { particle-set = "fibonacci",
                  jitter = 0.2 } (names of `sphsw run --help`, without dashes)
+    scheme       a scheme preset of sphsw (`sphsw run --scheme NAME`, e.g. "paper")
+                 for the group's SPH runs (default: the solver's default scheme).
+                 A group of a named scheme measures it: its verdicts are
+                 judged and shown, but one not met does not fail the tier
+                 (metrics/verdict.py)
     spectral     truncations run with sphsw-spectral over the same days
     reference    "catalog" (default: the variant's analytic or stored
                  reference) or "T85": the group's own spectral run at that
@@ -93,6 +98,11 @@ def plan(catalog: list[dict], tier: dict, runs_root: Path, cases: list[str] | No
         folder = runs_root / cid / variant_slug(v) / gid
         ns = [int(n) for n in (particles or g.get("particles", []))]
         extra = option_args(g.get("options", {}))
+        scheme = g.get("scheme")
+        if scheme is not None and not (isinstance(scheme, str)
+                                       and re.fullmatch(r"[a-z][a-z0-9-]*", scheme)):
+            raise ValidationError(f"tiers.toml group {gid}: scheme {scheme!r} is not a scheme "
+                                  f"name (e.g. \"paper\", sphsw run --help)")
         spectral_runs = {}
         if spectral_available and c.get("spectral") and not particles:
             for t in g.get("spectral", []):
@@ -126,5 +136,5 @@ def plan(catalog: list[dict], tier: dict, runs_root: Path, cases: list[str] | No
                 continue
             runs.append(Run(cid, v, "sph", n, d, out, folder / f"N{n}_{fmt_days(d)}d",
                             "run" if reference_run else v["reference"], c, gid, extra,
-                            reference_run))
+                            reference_run, scheme=scheme))
     return runs, skipped

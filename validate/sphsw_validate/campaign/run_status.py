@@ -6,10 +6,21 @@ Catalog thresholds ([thresholds] of a case: a limit per metric key, e.g.
 l2_h) apply, as the catalog says, to the last output time of an SPH run at
 N = thresholds.particles over the variant's full run length; for other runs
 they are reported as not applicable.
+
+Runs of a named scheme preset (tiers.toml `schemes`, e.g. the seed paper's
+purely Lagrangian `paper`) are a method measured beside the default, not
+judged: the catalog's thresholds, set for the default scheme, do not apply
+(thresholds_for); the row says `judged: false`, and its FAIL (an invalid
+result, or a blow-up: sphsw's exit status 3) fails neither its case nor
+the campaign (metrics/verdict.py). A blow-up of any SPH run is recorded as
+`blow_up`: the step and day it blew up at and why (the solver's line on
+stderr), the last good state's file and its `incomplete` attribute, and the
+last day that state reached.
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from ..constants import TIME_TOL_DAYS
@@ -23,6 +34,53 @@ from .planned_run import DAYS_TOL, Run, days_csv
 # an invalid result (FAIL), not a crash (ERROR).
 EXIT_UNSTABLE = 3
 
+# sphsw's line for a blow-up (solver/cli/run_command.cpp, report_blow_up):
+# "sphsw: unstable: step 1234, day 5.67: particle 17: depth h = -3 (must be > 0); ..."
+_UNSTABLE_LINE = re.compile(r"sphsw: unstable: step (\d+), day ([0-9.eE+-]+): ([^;]*)")
+
+
+def blow_up(r: Run, rec: dict) -> dict:
+    """When and why an SPH run blew up (exit status 3): from its log (the solver's
+    line) and its last good state's file (attribute `incomplete`, last output day)."""
+    from .execute import last_good_file
+    out = {"step": None, "day": None, "why": None, "last_good_file": None,
+           "incomplete": None, "last_good_day": None}
+    try:
+        text = (r.folder / "run.log").read_text(errors="replace")
+    except OSError:
+        text = rec.get("error") or ""
+    m = _UNSTABLE_LINE.search(text)
+    if m:
+        out.update(step=int(m.group(1)), day=float(m.group(2)), why=m.group(3).strip())
+    else:
+        out["why"] = rec.get("error") or "exit status 3"
+    f = last_good_file(r)
+    if f.is_file():
+        out["last_good_file"] = str(f)
+        try:
+            out.update(isolated.call(_last_good, str(f), files=[f]))
+        except ValidationError as e:
+            out["incomplete"] = f"unreadable: {e}"
+    return out
+
+
+def _last_good(path: str) -> dict:
+    """In a child: the last good state's `incomplete` attribute and its last day."""
+    import netCDF4
+    with netCDF4.Dataset(path) as d:
+        inc = d.getncattr("incomplete") if "incomplete" in d.ncattrs() else None
+        day = None
+        if "time" in d.variables and d.variables["time"].size:
+            day = float(d.variables["time"][-1]) / 86400.0
+        return {"incomplete": None if inc is None else str(inc), "last_good_day": day}
+
+
+def blow_up_text(b: dict) -> str:
+    """"blew up at day 8.31 (step 2210): particle 17: depth h = -3 (must be > 0)"."""
+    when = (f"day {b['day']:g} (step {b['step']})" if b.get("day") is not None
+            else "an unknown day")
+    return f"blew up at {when}: {b.get('why') or 'exit status 3'}"
+
 
 def thresholds_for(r: Run) -> tuple[dict, str | None]:
     """(limits applicable to this run, why not applicable or None)."""
@@ -34,6 +92,9 @@ def thresholds_for(r: Run) -> tuple[dict, str | None]:
         return {}, "no thresholds in the catalog"
     if r.method != "sph":
         return {}, "thresholds are for SPH runs"
+    if r.measured_only:
+        return {}, (f"the catalog's thresholds judge the default scheme; the {r.scheme} scheme "
+                    f"is measured, not judged")
     if r.variant.get("judged") is False:
         return {}, "the catalog's thresholds do not judge this variant"
     if at_n is not None and int(at_n) != r.n:
@@ -50,7 +111,8 @@ def expected_failure(r: Run) -> str | None:
 def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
     row = {"case": r.case, "variant": r.variant["name"], "group": r.group, "variant_parameters":
            {k: r.variant[k] for k in ("alpha", "perturbed") if k in r.variant},
-           "method": r.method, "resolution": r.resolution, "n": r.n, "days": r.days,
+           "method": r.method, "scheme": r.scheme, "judged": not r.measured_only,
+           "resolution": r.resolution, "n": r.n, "days": r.days,
            "output_days": r.output_days,
            # the ranks that made the run (a reused run may be of another --ranks)
            "ranks": rec.get("ranks") or (runner.ranks if r.method == "sph" else 1),
@@ -59,7 +121,8 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
            "wall_seconds_measured": rec.get("wall_seconds_measured"),
            "reference_kind": r.reference_kind, "reasons": [], "notes": [],
            **{k: None for k in SCORED_KEYS}}
-    xfail = expected_failure(r)
+    # the catalog's expected-failure marks are the default scheme's
+    xfail = None if r.measured_only else expected_failure(r)
     row["expected_failure"] = xfail
     row["run_log"] = str(r.folder / "run.log")
     order = r.catalog.get("thresholds", {}).get("order")
@@ -69,8 +132,15 @@ def score_run(r: Run, rec: dict, runner, reference_dir: Path) -> dict:
     row["saturates"] = (r.catalog.get("saturates") or {}).get(r.method)
     if rec.get("exit_status") == EXIT_UNSTABLE and r.method == "sph":
         row.update(status="FAIL", verdict="FAIL")
-        row["reasons"].append(f"unstable: {rec.get('error', 'exit status 3')}")
-        return finish_status(row, xfail)
+        row["blow_up"] = b = blow_up(r, rec)
+        row["run_digest"] = rec.get("run_digest")
+        row["reasons"].append(f"unstable: {blow_up_text(b)}" if b.get("day") is not None
+                              else f"unstable: {rec.get('error', 'exit status 3')}")
+        if b.get("incomplete"):
+            row["notes"].append(f"last good state ({Path(b['last_good_file']).name}"
+                                + (f", day {b['last_good_day']:g}" if b.get("last_good_day")
+                                   is not None else "") + f"): {b['incomplete']}")
+        return finish_status(row, None if r.measured_only else xfail)
     if rec.get("exit_status") != 0:
         row.update(status="ERROR", verdict=None)
         row["reasons"].append(f"failed to run: {rec.get('error', 'unknown error')}")

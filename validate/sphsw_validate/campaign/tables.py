@@ -10,19 +10,29 @@ import os
 from pathlib import Path
 
 from ..metrics import convergence, score, uncertainty
-from ..metrics.verdict import DRIFTS, NORMS
+from ..metrics.verdict import DRIFTS, NORMS, row_series
 
 
 def convergence_tables(rows: list[dict]) -> list[dict]:
-    """One table per (case, variant, method) with >= 2 scored resolutions, per norm of h
-    and wind, at the last output day every rung has."""
+    """One table per (case, variant, method, scheme, group) with >= 2 scored
+    resolutions, per norm of h and wind, at the last output day every rung has: a
+    ladder never mixes two schemes. A named scheme's table (measured, not judged:
+    run_status.py) keeps its verdict but never fails (`judged: false`); the rungs of
+    its series that blew up or were not scored are listed (`missing`)."""
     groups: dict[tuple, list[dict]] = {}
+    everyone: dict[tuple, list[dict]] = {}
     for r in rows:
+        key = (r["case"], r["variant"], r["method"], r.get("group"), r.get("scheme"))
+        everyone.setdefault(key, []).append(r)
         if r.get("per_time"):
-            groups.setdefault((r["case"], r["variant"], r["method"], r.get("group")),
-                              []).append(r)
+            groups.setdefault(key, []).append(r)
     out = []
-    for (case, variant, method, group), rs in groups.items():
+    for (case, variant, method, group, scheme), rs in groups.items():
+        scored = {r["n"] for r in rs}
+        missing = [f"{r['resolution']}: " + (blow_up_words(r) if r.get("blow_up") else
+                                             "; ".join(r.get("reasons") or []) or r["status"])
+                   for r in everyone[(case, variant, method, group, scheme)]
+                   if r["n"] not in scored]
         by_res = {}
         for r in sorted(rs, key=lambda r: (r["n"], -r["days"])):
             by_res.setdefault(r["n"], r)  # the longest run at each rung
@@ -36,6 +46,8 @@ def convergence_tables(rows: list[dict]) -> list[dict]:
         expected = rs[0].get("expected_order")
         saturates = rs[0].get("saturates")
         t = {"case": case, "variant": variant, "method": method, "group": group, "time_days": day,
+             "scheme": scheme, "series": row_series(rs[0]), "judged": scheme is None,
+             "missing": missing,
              "expected_order": expected, "tables": {}, "pass": True, "reasons": []}
         for m in ("l1_h", "l2_h", "linf_h", "l2_wind"):
             entries = []
@@ -51,11 +63,18 @@ def convergence_tables(rows: list[dict]) -> list[dict]:
                 t["pass"] = False
                 t["reasons"] += tab["reasons"]
         t["core_seconds"] = [r.get("core_seconds") for r in sorted(rs, key=lambda r: r["n"])]
+        if scheme is not None:
+            t["pass"] = True     # measured: the verdict is shown, never counted
         out.append(t)
     return out
 
 
-CSV_COLUMNS = (["case", "variant", "alpha", "perturbed", "method", "resolution", "n", "ranks",
+def blow_up_words(r: dict) -> str:
+    from .run_status import blow_up_text
+    return blow_up_text(r["blow_up"])
+
+
+CSV_COLUMNS = (["case", "variant", "alpha", "perturbed", "method", "scheme", "judged", "resolution", "n", "ranks",
                 "days", "time_days", "status", "verdict", *NORMS, *DRIFTS, "wall_seconds",
                 "core_seconds", "steps", "wall_seconds_measured", "reused", "thresholds_missed",
                 "reasons", "git_commit", "git_dirty", "compiler", "compiler_flags",

@@ -84,7 +84,11 @@ ROW_KEYS = ("status", "verdict", "time_days", *NORM_KEYS, *DRIFT_KEYS, "core_sec
 
 
 def run_key(r: dict) -> tuple:
-    return (str(r["case"]), str(r["variant"]), str(r["method"]), str(r["resolution"]),
+    """(case, variant, method, resolution, days); the method of a named scheme's SPH
+    run (tiers.toml `schemes`) is "sph <scheme>", so that it never meets the
+    default's run of the same rung (a row without `scheme` is the default's)."""
+    method = str(r["method"]) + (f" {r['scheme']}" if r.get("scheme") else "")
+    return (str(r["case"]), str(r["variant"]), method, str(r["resolution"]),
             f"{float(r['days']):g}")
 
 

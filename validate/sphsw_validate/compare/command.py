@@ -201,6 +201,9 @@ def classify_runs(base: Side, head: Side, ruler: Ruler | None) -> classify.Compa
                                   [m["runs"] for m in head.repeats])
     comparison.side_failed = bool(base.error or head.error)
     for rc in comparison.runs:
+        note = not_available_note(rc, base, head)
+        if note:
+            rc.notes.append(note)
         for s in (base, head):
             if s.error:
                 rc.cls = "failed"
@@ -212,6 +215,22 @@ def classify_runs(base: Side, head: Side, ruler: Ruler | None) -> classify.Compa
                 rc.notes.append(note)
     comparison.runs.sort(key=lambda r: classify.CLASSES.index(r.cls))
     return comparison
+
+
+def not_available_note(rc: classify.RunComparison, base: Side, head: Side) -> str | None:
+    """A run of a named scheme on one side only because the other side's solver
+    has no --scheme (before 190bf6f): its campaign listed it as skipped, "not
+    available" (campaign/command.py), and the note says so."""
+    if rc.cls not in ("new", "removed"):
+        return None
+    row, other = (rc.head, base) if rc.cls == "new" else (rc.base, head)
+    if not row or not row.get("scheme"):
+        return None
+    for s in (other.metrics or {}).get("skipped") or []:
+        if s.get("scheme") == row["scheme"] and s.get("case") == row["case"] \
+                and s.get("n") in (None, row.get("n")):
+            return f"not available in {other.role.upper()}: {s['reason']}"
+    return None
 
 
 def write_outputs(res: dict, json_path: str | None, markdown_path: str | None,

@@ -75,8 +75,11 @@ def instant(text: str | None) -> dt.datetime | None:
     return t if t.tzinfo else t.replace(tzinfo=dt.timezone.utc)
 
 
-def run_name(case, variant, resolution, days, group=None) -> str:
-    return f"{case} {variant} {resolution} {float(days):g}d" + (f" {group}" if group else "")
+def run_name(case, variant, resolution, days, group=None, scheme=None) -> str:
+    """A run's name; a named scheme's SPH run (tiers.toml `schemes`) has it after
+    its resolution ("W2 alpha=0 N2562 paper 5d"), the default's has none."""
+    scheme = f" {scheme}" if scheme else ""
+    return f"{case} {variant} {resolution}{scheme} {float(days):g}d" + (f" {group}" if group else "")
 
 
 def machine_text(m: dict | None, jobs=None) -> str:
@@ -154,7 +157,8 @@ def campaign_points(m: dict, source: str) -> list[Point]:
 
 def run_points(row: dict, group, at: dict) -> list[Point]:
     try:
-        name = run_name(row["case"], row["variant"], row["resolution"], row["days"], group)
+        name = run_name(row["case"], row["variant"], row["resolution"], row["days"], group,
+                        row.get("scheme"))
     except (KeyError, TypeError, ValueError):
         raise ValidationError(f"{at['source']}: a run without case, variant, resolution, "
                               f"days") from None
@@ -184,9 +188,11 @@ def comparison_points(res: dict, source: str) -> list[Point]:
     for r in res["runs"]:
         for role in ("base", "head"):
             if r.get(role):
+                method = str(r.get("method") or "")     # "sph paper": classify.run_key
+                scheme = method.split(" ", 1)[1] if method.startswith("sph ") else None
                 points += run_points({**r[role], **{k: r.get(k) for k in
-                                                    ("case", "variant", "resolution", "days")}},
-                                     None, at(res[role]))
+                                                    ("case", "variant", "resolution", "days")},
+                                      "scheme": scheme}, None, at(res[role]))
     return points
 
 

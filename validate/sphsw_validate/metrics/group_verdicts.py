@@ -195,7 +195,9 @@ def judge(groups: list[dict], rows: list[dict], skipped: list[dict]) -> list[dic
                "options": g.get("options", {}), "resolutions": [r["resolution"] for r in rs],
                "left_out": [s["reason"] for s in left], "about": g.get("about", ""),
                "cost": g.get("cost"), "wave_phase": bool(g.get("wave_phase")),
-               "reference": g.get("reference", "catalog"), "verdicts": []}
+               "reference": g.get("reference", "catalog"), "verdicts": [],
+               # a group of a named scheme measures it: shown, not counted (verdict.py)
+               "scheme": g.get("scheme"), "judged": g.get("scheme") is None}
         for rule in g.get("verdicts", []):
             kind = rule.get("kind")
             v = {"kind": kind, "rule": rule_text(rule) if kind in RULES else kind,

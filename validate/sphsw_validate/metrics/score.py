@@ -71,7 +71,7 @@ from . import conservation, convergence, norms, stability, uncertainty
 PROVENANCE_KEYS = ("git_commit", "git_dirty", "compiler", "build_type", "compiler_flags",
                    "mpi_library", "netcdf_library", "ranks", "host", "start_utc", "end_utc",
                    "wall_seconds", "core_seconds", "command_line", "time_step", "dt",
-                   "run_digest")
+                   "run_digest", "scheme", "scheme_departures")
 
 NORM_KEYS = tuple(f"{n}_{q}" for q in ("h", "wind", "zeta") for n in ("l1", "l2", "linf"))
 UNCERTAINTY_PREFIXES = ("reference_error_", "interpolation_error_", "uncertainty_", "at_reference_accuracy_")

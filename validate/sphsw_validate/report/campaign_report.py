@@ -24,6 +24,7 @@ from pathlib import Path
 from ..errors import ValidationError
 from ..files import metrics_paths
 from ..metrics import verdict
+from ..metrics.verdict import row_series
 from . import diagnostics, figures, folder
 from .render import embedded_png, number, render, write_files
 
@@ -96,6 +97,7 @@ def threshold_text(r: dict) -> str:
 
 
 SECTIONS = (("summary", "Summary"), ("verdicts", "Verdicts"), ("runs", "Runs"),
+            ("schemes", "Schemes"),
             ("maps", "Fields and errors"), ("convergence", "Convergence"),
             ("speed", "Speed against error"), ("conservation", "Conservation"),
             ("disorder", "Particle disorder"), ("wave", "W6 wave"),
@@ -104,9 +106,43 @@ SECTIONS = (("summary", "Summary"), ("verdicts", "Verdicts"), ("runs", "Runs"),
 
 def sections(m: dict, wave_fig: str | None) -> tuple:
     """The report's sections: the verdicts only for a tier of run groups
-    (campaign/run_groups.py), the W6 wave only where a W6 run was measured."""
+    (campaign/run_groups.py), the W6 wave only where a W6 run was measured, the
+    schemes only where a tier measures a named scheme."""
     return tuple((k, t) for k, t in SECTIONS
-                 if (k != "verdicts" or m.get("groups")) and (k != "wave" or wave_fig))
+                 if (k != "verdicts" or m.get("groups")) and (k != "wave" or wave_fig)
+                 and (k != "schemes" or measured_runs(m["runs"]) or scheme_skips(m)))
+
+
+def measured_runs(runs: list[dict]) -> list[dict]:
+    """The runs of the named schemes (tiers.toml `schemes`): measured, not judged."""
+    return [r for r in runs if r.get("judged") is False]
+
+
+def scheme_skips(m: dict) -> list[dict]:
+    return [s for s in m.get("skipped") or [] if s.get("scheme")]
+
+
+def status_text(r: dict) -> str:
+    """A run's status, "(measured)" after a named scheme's, which is not judged."""
+    return r["status"] + (" (measured)" if r.get("judged") is False else "")
+
+
+def outcome_text(r: dict) -> str:
+    """What happened to a measured run: its blow-up (day, step, why; the last good
+    state's `incomplete` attribute), or its error at the scored day."""
+    b = r.get("blow_up")
+    if b:
+        when = (f"blew up at day {b['day']:g} (step {b['step']})" if b.get("day") is not None
+                else "blew up")
+        out = f"{when}: {b.get('why') or 'exit status 3'}"
+        if b.get("last_good_day") is not None:
+            out += f"; last good state at day {b['last_good_day']:g}"
+        if b.get("incomplete"):
+            out += f" (its file: “{b['incomplete']}”)"
+        return out
+    if r.get("l2_h") is not None:
+        return "; ".join(r.get("reasons") or []) or "ran to its end"
+    return "; ".join(r.get("reasons") or []) or r["status"]
 
 
 def verdict_mark(met) -> str:
@@ -114,7 +150,18 @@ def verdict_mark(met) -> str:
 
 
 def convergence_text(t: dict) -> str:
-    """The verdict of a convergence table in words (metrics/convergence.py)."""
+    """The verdict of a convergence table in words (metrics/convergence.py); a named
+    scheme's, measured, says it is not judged."""
+    text = _convergence_text(t)
+    if t.get("judged") is False:
+        text = (f"measured, not judged ({t.get('scheme')} scheme: the catalog's expected order "
+                f"is the default's): " + text.replace(" (FAIL)", "").replace("FAIL: ", ""))
+    if t.get("missing"):
+        text += "; not in the ladder: " + "; ".join(t["missing"])
+    return text
+
+
+def _convergence_text(t: dict) -> str:
     exp = t.get("expected_order")
     # a metrics.json from before the verdicts were recorded: FAIL or not judged
     v = t.get("verdict") or ("FAIL" if not t["pass"] else "pass" if exp is not None
@@ -203,6 +250,9 @@ def write(report_dir: Path, m: dict, base: Path | None = None) -> list[str]:
                headline=headline_text, conv_text=convergence_text,
                run_wall=sum(r.get("wall_seconds_measured") or 0.0 for r in runs), th=threshold_text,
                colour=lambda s: STATUS_COLOURS.get(s, "#1f2328"),
+               measured=measured_runs(runs), scheme_skips=scheme_skips(m), series=row_series,
+               status_text=status_text, outcome=outcome_text,
+               measured_counts=result.get("measured_run_counts") or {},
                img=lambda name: embedded_png(report_dir, name))
     write_files(report_dir, {"index.md": render("campaign.md.j2", **ctx),
                              "index.html": render("campaign.html.j2", **ctx)})

@@ -33,10 +33,11 @@ DISORDER = (("kernel_sum_rms", "kernel-sum deviation, rms", "log"),
 
 
 def run_label(r: dict) -> str:
-    """'N2562 fibonacci jitter 0.2 5 d': the resolution, the options a run
-    group added (campaign/run_groups.py; the particle set by its name) and the length."""
+    """'N2562 paper fibonacci jitter 0.2 5 d': the resolution, the scheme of a
+    named scheme's run (tiers.toml `schemes`), the options a run group added
+    (campaign/run_groups.py; the particle set by its name) and the length."""
     args = list(r.get("extra_args") or [])
-    words = []
+    words = [r["scheme"]] if r.get("scheme") else []
     for name, value in zip(args[::2], args[1::2]):
         words.append(value if name == "--particle-set" else f"{name[2:]} {value}")
     return " ".join([r["resolution"], *words, f"{r['days']:g} d"])

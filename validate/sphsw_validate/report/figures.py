@@ -19,6 +19,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ..metrics.verdict import row_series  # noqa: E402
 from ..files import fields  # noqa: E402
 from .render import number  # noqa: E402
 
@@ -184,8 +185,8 @@ def convergence_figure(conv: list[dict], out: Path) -> str | None:
                 ax.annotate(f"{b['order']:.2f}", (math.sqrt(a["n"] * b["n"]),
                                                   math.sqrt(a["error"] * b["error"])),
                             fontsize=FONT - 1, color="0.3")
-        ax.set_title(f"{c['case']} {c['variant']} ({c['method']}), day {c['time_days']:g}",
-                     fontsize=FONT)
+        ax.set_title(f"{c['case']} {c['variant']} ({c.get('series') or c['method']}), "
+                     f"day {c['time_days']:g}", fontsize=FONT)
         _log_ticks(ax)
         ns = [row["n"] for row in c["tables"]["l2_h"]["rows"]]
         ax.set_xticks(ns)
@@ -204,7 +205,8 @@ def convergence_figure(conv: list[dict], out: Path) -> str | None:
 
 
 def speed_points(runs: list[dict]) -> dict[str, dict]:
-    """Per case (first variant scored): day common to all its scored runs and, per method,
+    """Per case (first variant scored): day common to all its scored runs and, per
+    series (a method; for SPH each scheme apart: "SPH remapped", "SPH paper"),
     (core-seconds to that day, l2_h at that day, resolution) sorted by cost."""
     out = {}
     for case in dict.fromkeys(r["case"] for r in runs):
@@ -224,11 +226,15 @@ def speed_points(runs: list[dict]) -> dict[str, dict]:
             if r.get("core_seconds") is None or p["l2_h"] is None:
                 continue
             cost = r["core_seconds"] * day / r["days"]
-            methods.setdefault(r["method"], []).append((cost, p["l2_h"], r["resolution"]))
+            methods.setdefault(row_series(r), []).append((cost, p["l2_h"], r["resolution"]))
         for v in methods.values():
             v.sort(key=lambda x: (x[0], x[2]))
         out[case] = {"variant": variant, "day": day, "methods": methods}
     return out
+
+
+# The series of sphsw's default scheme (a run file from before the presets says none).
+DEFAULT_SERIES = ("SPH remapped", "SPH")
 
 
 def speed_figure(points: dict, out: Path) -> str | None:
@@ -239,11 +245,25 @@ def speed_figure(points: dict, out: Path) -> str | None:
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.0 * rows), squeeze=False,
                              constrained_layout=True)
-    styles = {"sph": ("o-", "C0"), "spectral": ("s--", "C3")}
-    others = [("x-", "C2"), ("D-.", "C4"), ("v:", "C1"), ("P-", "C5"), ("*--", "C6")]
-    for method in dict.fromkeys(m for p in points.values() for m in p["methods"]):
-        if method not in styles:   # other models (report/models.py), each its own style
-            styles[method] = others[(len(styles) - 2) % len(others)]
+    styles = {"spectral": ("s--", "C3")}
+    # sphsw's default scheme blue; its other schemes (tiers.toml `schemes`) orange,
+    # brown...; other models (report/models.py) each a style of their own
+    schemes = [("^-.", "C1"), ("v-.", "C5"), ("<-.", "C8")]
+    others = [("x-", "C2"), ("D-.", "C4"), ("v:", "C9"), ("P-", "C6"), ("*--", "C7")]
+    names = list(dict.fromkeys(m for p in points.values() for m in p["methods"]))
+    sph = [m for m in names if m == "SPH" or m.startswith("SPH ")]
+    default = next((m for m in sph if m in DEFAULT_SERIES), sph[0] if sph else None)
+    for method in names:
+        if method in styles:
+            continue
+        if method == default or method == "sph":
+            styles[method] = ("o-", "C0")
+        elif method in sph:
+            styles[method] = schemes[sum(1 for m in styles if m in sph and m != default)
+                                     % len(schemes)]
+        else:
+            styles[method] = others[sum(1 for m in styles if m not in sph and m != "spectral")
+                                    % len(others)]
     for ax, (case, p) in zip(axes.flat, points.items()):
         for method, pts in p["methods"].items():
             st, col = styles[method]

@@ -236,7 +236,12 @@ def campaign_rows(m: dict, base: Path, models: list[dict]) -> list[dict]:
             continue
         if not any(_matches(r, x["identity"]) for x in models):
             continue
-        out.append({**r, "model": CAMPAIGN_METHODS[r["method"]], "source": "campaign",
+        # a named scheme's SPH runs (tiers.toml `schemes`) are a model of their own:
+        # "sphsw (SPH paper)", never in the default's ladder
+        model = CAMPAIGN_METHODS[r["method"]]
+        if r.get("scheme"):
+            model = f"sphsw (SPH {r['scheme']})"
+        out.append({**r, "model": model, "source": "campaign",
                     "reference_written": r.get("reference"), "reference": res.get("reference"),
                     "valid": r.get("verdict") == "PASS"})
     return out
