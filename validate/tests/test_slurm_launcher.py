@@ -496,20 +496,25 @@ def test_real_solver_two_ranks_through_srun_is_the_one_rank_run(cluster, tmp_pat
     a, b = tmp_path / "a", tmp_path / "b"
     p = campaign(a, cluster, *sub, "--launcher", "slurm", "--ranks", "2", sphsw=SPHSW, tier=False)
     assert p.returncode == 0, p.stdout + p.stderr
-    (rec_file,) = (a / "runs").rglob("run.json")
+    # the default scheme's run (the smoke tier also runs the paper scheme's,
+    # in its own folder <variant>/paper/)
+    def default_runs(root, name):
+        return [f for f in (root / "runs").rglob(name) if "paper" not in f.parts]
+
+    (rec_file,) = default_runs(a, "run.json")
     rec = json.loads(rec_file.read_text())
     assert rec["ranks"] == 2 and rec["launcher"] == "slurm"
     assert rec["command"].startswith(("srun --mpi=pmix -n 2 ", "mpirun -n 2 "))
     p = campaign(b, cluster, *sub, sphsw=SPHSW, tier=False)
     assert p.returncode == 0, p.stdout + p.stderr
-    (local_file,) = (b / "runs").rglob("run.nc")
+    (local_file,) = default_runs(b, "run.nc")
     q = subprocess.run([sys.executable, "-m", "sphsw_validate", "bitwise", str(local_file),
                         str(rec_file.parent / "run.nc"), "--ignore-attributes",
                         "--skip-variable", "diagnostics/wall_seconds"],
                        cwd=ROOT, capture_output=True, text=True)
     assert q.returncode == 0, q.stdout + q.stderr
     # the same run digest: either campaign would reuse the other's run
-    assert json.loads(next((b / "runs").rglob("run.json")).read_text())["run_digest"] == \
+    assert json.loads(default_runs(b, "run.json")[0].read_text())["run_digest"] == \
         rec["run_digest"]
 
 
