@@ -8,6 +8,7 @@
 
 #include "cases/registry.hpp"
 #include "solver/file_contract/field_file.hpp"
+#include "solver/file_contract/number_text.hpp"
 #include "solver/file_contract/output_days.hpp"
 #include "solver/file_contract/provenance.hpp"
 #include "solver/file_contract/run_digest_option.hpp"
@@ -50,15 +51,8 @@ namespace {
 std::string last_good_path(const std::string& out) { return out + ".last-good.nc"; }
 
 // A number in a text (a message, an attribute) that reads back as the same
-// double: the fewest significant digits that do (0.4, not 0.40000000000000002).
-std::string exact(double x) {
-  char buf[32];
-  for (int digits = 6; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
+// double, with %g's six digits at least (100000, not 1e+05).
+std::string exact(double x) { return format::round_trip_number(x, 6); }
 
 // The checks before anything is computed: run length, output days, and that
 // the output can be written (by the root rank, which writes; every rank

@@ -1,7 +1,7 @@
 #include "solver/run/scheme_presets.hpp"
 
-#include <cstdio>
-#include <cstdlib>
+#include "solver/file_contract/number_text.hpp"
+
 #include <stdexcept>
 
 namespace sphsw {
@@ -58,14 +58,7 @@ bool is_scheme_option(const SettingOption& o) {
 // no 0.4).
 std::string exact_text(const SettingOption& o, const RunSettings& s) {
   const SettingValue v = o.get(s);
-  if (o.is_name) return std::get<std::string>(v);
-  const double x = std::get<double>(v);
-  char buf[32];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
+  return o.is_name ? std::get<std::string>(v) : format::round_trip_number(std::get<double>(v));
 }
 
 } // namespace

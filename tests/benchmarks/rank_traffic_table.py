@@ -15,6 +15,7 @@ import sys
 from collections import defaultdict
 
 import netCDF4
+import numpy as np
 
 LINE = re.compile(r"^([EC])\s+(\d+)\s+(\d+)\s+(\d+) bytes\s+(\d+) msgs sent")
 
@@ -41,10 +42,11 @@ def main(run: str, prefix: str, ranks: int) -> None:
     f = netCDF4.Dataset(run)
     steps = max(1, int(f.getncattr("steps")))
     wall = float(f.getncattr("wall_seconds"))
-    rss = f.getncattr("rank_peak_resident_bytes") if "rank_peak_resident_bytes" in f.ncattrs() else [float("nan")] * ranks
-    exch = f.getncattr("rank_exchange_seconds") if "rank_exchange_seconds" in f.ncattrs() else [0.0] * ranks
-    rss = [rss] if ranks == 1 and not hasattr(rss, "__len__") else list(rss)
-    exch = [exch] if ranks == 1 and not hasattr(exch, "__len__") else list(exch)
+    # one value per rank (netCDF4 reads a one-value attribute as a scalar)
+    rss = np.atleast_1d(f.getncattr("rank_peak_resident_bytes") if "rank_peak_resident_bytes" in f.ncattrs()
+                        else [float("nan")] * ranks)
+    exch = np.atleast_1d(f.getncattr("rank_exchange_seconds") if "rank_exchange_seconds" in f.ncattrs()
+                         else [0.0] * ranks)
     n = int(f.getncattr("particles"))
     print(f"N = {n}, {ranks} ranks, {steps} steps, loop {wall:.1f} s")
     print(f"  {'rank':>4} {'p2p sent/step':>14} {'msgs/step':>9} {'coll sent/step':>14} {'p2p recv/step':>14} "

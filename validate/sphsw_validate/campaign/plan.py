@@ -29,8 +29,8 @@ SCHEME_NAME = r"[a-z][a-z0-9-]*"
 
 
 def tier_schemes(s: dict, where: str) -> list[str]:
-    """The tier's `schemes` (a list of preset names) for a case, less the ones
-    its `skip_schemes` leaves out."""
+    """The tier's `schemes` (a list of preset names) for a case, checked; which
+    of its variants each leaves out is scheme_skipped_for's."""
     schemes = s.get("schemes", [])
     if not isinstance(schemes, list) or not all(isinstance(x, str) and re.fullmatch(SCHEME_NAME, x)
                                                  for x in schemes):
@@ -38,8 +38,7 @@ def tier_schemes(s: dict, where: str) -> list[str]:
                               f"scheme names (e.g. [\"paper\"], sphsw run --help)")
     if len(set(schemes)) != len(schemes):
         raise ValidationError(f"tiers.toml {where}: schemes = {schemes!r} repeats a name")
-    return [x for x in schemes if x not in (s.get("skip_schemes") or {})
-            or isinstance((s.get("skip_schemes") or {})[x], dict)]
+    return schemes
 
 
 def scheme_skipped_for(s: dict, scheme: str, variant: dict) -> str | None:
